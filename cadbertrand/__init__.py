@@ -1,0 +1,49 @@
+"""cadbertrand: exact Frenet apparatus and Bertrand mates of B-spline curves.
+
+The numpy core (:mod:`~cadbertrand.curve`, :mod:`~cadbertrand.bspline`,
+:mod:`~cadbertrand.frenet`, :mod:`~cadbertrand.closed_form`) never imports a CAD
+kernel; :mod:`~cadbertrand.occ` talks to OpenCascade (OCP, build123d, CadQuery)
+and imports it only when called.
+"""
+
+from __future__ import annotations
+
+from .bspline import derivative_curve, derivatives, evaluate, insert_knot, split
+from .curve import BSplineCurve
+from .errors import (
+    CadBertrandError,
+    CurveError,
+    DegenerateGeometryError,
+    InputFileError,
+    ParameterError,
+)
+from .frenet import FrenetFrame, FrenetMethod, frenet
+from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge
+from .sources import EXAMPLES, load_curve, save_curve
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "EXAMPLES",
+    "BSplineCurve",
+    "CadBertrandError",
+    "CurveError",
+    "DegenerateGeometryError",
+    "FrenetFrame",
+    "FrenetMethod",
+    "InputFileError",
+    "ParameterError",
+    "derivative_curve",
+    "derivatives",
+    "evaluate",
+    "frenet",
+    "from_occ",
+    "insert_knot",
+    "load_curve",
+    "save_curve",
+    "split",
+    "to_build123d",
+    "to_cadquery",
+    "to_occ",
+    "to_occ_edge",
+]

@@ -1,0 +1,296 @@
+"""Vectorized B-spline algorithms: spans, basis functions, derivatives, knot insertion.
+
+Every function takes a scalar or an array of parameters and runs the same code for
+both (``np.atleast_1d`` on the way in, unwrapped on the way out).
+
+Which side of a knot: a parameter that equals an interior knot is evaluated on the
+span to its *right* (the right-hand limit of the derivatives), as OpenCascade does;
+the end of the domain ``t_{m-d}`` is evaluated on the last span, from the left.
+"""
+
+from __future__ import annotations
+
+from math import comb
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .curve import BSplineCurve
+from .errors import ParameterError
+
+__all__ = [
+    "check_parameters",
+    "derivative_control_points",
+    "derivative_curve",
+    "derivatives",
+    "evaluate",
+    "find_spans",
+    "insert_knot",
+    "left_piece",
+    "right_piece",
+    "split",
+]
+
+# Parameters per block in the vectorized evaluators: keeps the (degree, block)
+# temporaries in cache and bounds memory for million-point queries.
+_BLOCK = 8192
+
+
+def check_parameters(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
+    """Return ``t`` as a 1-D float array after checking it lies in the domain.
+
+    Raises
+    ------
+    ParameterError
+        If a parameter is not a finite number or lies outside ``curve.domain``.
+    """
+    try:
+        u = np.atleast_1d(np.asarray(t, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise ParameterError(f"parameters must be numbers, got {t!r}") from None
+    if u.ndim != 1:
+        raise ParameterError(f"parameters must be a scalar or a flat array, got shape {u.shape}")
+    bad = np.flatnonzero(~np.isfinite(u))
+    if bad.size:
+        raise ParameterError(f"parameter {float(u[bad[0]])!r} is not finite")
+    a, b = curve.domain
+    out = np.flatnonzero((u < a) | (u > b))
+    if out.size:
+        raise ParameterError(f"parameter {float(u[out[0]])!r} is outside the domain [{a!r}, {b!r}]")
+    return u
+
+
+def find_spans(curve: BSplineCurve, u: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Span index ``r`` with ``t_r <= u < t_{r+1}`` for each parameter ((m,) int).
+
+    Interior knots go to the span on their right; the domain end to the last
+    non-empty span.
+    """
+    k, d = curve.knots, curve.degree
+    last = k.size - d - 2  # index r of the last span [t_r, t_{r+1}) inside the domain
+    while k[last] == k[last + 1]:
+        last -= 1
+    r = np.searchsorted(k, u, side="right") - 1
+    return np.clip(r, d, last)
+
+
+def derivative_control_points(
+    points: NDArray[np.float64], knots: NDArray[np.float64], degree: int, order: int
+) -> list[NDArray[np.float64]]:
+    """Control points of the derivative curves up to ``order`` (proof of seed Thm 3.1).
+
+    ``b_i^(r) = (d - r + 1) / (t_{i+d+1} - t_{i+r}) (b_{i+1}^(r-1) - b_i^(r-1))``: the
+    ``r``-th derivative is the B-spline of degree ``d - r`` on the knots with ``r``
+    knots cut from each end. A zero knot difference means the basis function is
+    identically zero, and the point is set to zero (the seed's ``0/0 = 0``).
+
+    Returns
+    -------
+    list of (n + 1 - r, dim) float
+        Entry ``r`` holds ``b^(r)``; entry 0 is ``points`` itself.
+    """
+    out = [points]
+    n1 = points.shape[0]
+    for r in range(1, min(order, degree) + 1):
+        prev = out[-1]
+        i = np.arange(n1 - r)
+        den = knots[i + degree + 1] - knots[i + r]
+        coef = np.divide(degree - r + 1, den, out=np.zeros_like(den), where=den > 0)
+        out.append(coef[:, None] * (prev[1:] - prev[:-1]))
+    return out
+
+
+def _basis_rows(
+    knots: NDArray[np.float64],
+    degree: int,
+    u: NDArray[np.float64],
+    span: NDArray[np.intp],
+    low: int,
+) -> list[NDArray[np.float64]]:
+    """Non-zero basis functions of degrees ``low..degree`` at ``u``.
+
+    Entry ``j - low`` is ``(j + 1, m)``: ``N_{r-j+s, j}(u)`` for ``s = 0..j``, the
+    triangle of the Cox-de Boor recursion (seed eq. 2.1), vectorized over the
+    points. Denominators are knot differences that contain the span, so they are
+    positive on a non-empty span.
+    """
+    p = degree
+    idx = np.arange(1, p + 1)[:, None]
+    left = u[None, :] - knots[span[None, :] + 1 - idx]  # left[j-1] = u - t_{r+1-j}
+    right = knots[span[None, :] + idx] - u[None, :]  # right[j-1] = t_{r+j} - u
+    row = np.ones((1, u.size))
+    rows = [row] if low == 0 else []
+    for j in range(1, p + 1):
+        rr = right[:j]
+        ll = left[j - 1 :: -1] if j > 1 else left[:1]
+        temp = row / (rr + ll)
+        new = np.zeros((j + 1, u.size))
+        new[:j] = rr * temp
+        new[1:] += ll * temp
+        row = new
+        if j >= low:
+            rows.append(row)
+    return rows
+
+
+def _homogeneous_derivatives(
+    curve: BSplineCurve, u: NDArray[np.float64], order: int
+) -> NDArray[np.float64]:
+    """``(order + 1, m, dim)``: derivatives of the (homogeneous) polynomial curve."""
+    d = curve.degree
+    dcp = _cached_dcp(curve, order)
+    span = find_spans(curve, u)
+    dim = curve.homogeneous.shape[1]
+    out = np.zeros((order + 1, u.size, dim))
+    top = min(order, d)
+    rows = _basis_rows(curve.knots, d, u, span, d - top)
+    for r in range(top + 1):
+        basis = rows[top - r]  # degree d - r, shape (d - r + 1, m)
+        pts = dcp[r]
+        acc = out[r]
+        first = span - d
+        for s in range(d - r + 1):
+            acc += basis[s][:, None] * pts[first + s]
+    return out
+
+
+def _cached_dcp(curve: BSplineCurve, order: int) -> list[NDArray[np.float64]]:
+    cache = curve.__dict__.setdefault("_dcp_cache", {})
+    key = min(order, curve.degree)
+    if key not in cache:
+        cache[key] = derivative_control_points(curve.homogeneous, curve.knots, curve.degree, key)
+    return cache[key]
+
+
+def derivatives(curve: BSplineCurve, t: ArrayLike, order: int = 3) -> NDArray[np.float64]:
+    """Point and derivatives ``C, C', .., C^(order)`` at ``t``.
+
+    Uses the derivative control points of the seed's proof of Thm 3.1 with the
+    basis of degree ``d - r`` for the ``r``-th derivative (Piegl & Tiller A3.2);
+    rational curves go through homogeneous coordinates and the Leibniz rule
+    ``C^(k) = (A^(k) - sum_{i=1..k} binom(k, i) w^(i) C^(k-i)) / w``.
+
+    Parameters
+    ----------
+    curve : BSplineCurve
+    t : float or (m,) array_like of float
+        Parameters in ``curve.domain``.
+    order : int
+        Highest derivative, ``>= 0``.
+
+    Returns
+    -------
+    (order + 1, 3) float for a scalar ``t``, (order + 1, m, 3) float for an array.
+    """
+    if order < 0:
+        raise ValueError(f"order must be >= 0, got {order}")
+    scalar = np.ndim(t) == 0
+    u = check_parameters(curve, t)
+    out = np.empty((order + 1, u.size, 3))
+    for lo in range(0, u.size, _BLOCK):
+        sl = slice(lo, lo + _BLOCK)
+        h = _homogeneous_derivatives(curve, u[sl], order)
+        if curve.weights is None:
+            out[:, sl] = h
+            continue
+        a, w = h[..., :3], h[..., 3]
+        for k in range(order + 1):
+            v = a[k].copy()
+            for i in range(1, k + 1):
+                v -= comb(k, i) * w[i][:, None] * out[k - i, sl]
+            out[k, sl] = v / w[0][:, None]
+    return out[:, 0] if scalar else out
+
+
+def evaluate(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
+    """Points on the curve: (3,) float for a scalar ``t``, (m, 3) float for an array."""
+    return derivatives(curve, t, 0)[0]
+
+
+def derivative_curve(curve: BSplineCurve) -> BSplineCurve:
+    """The first derivative as a B-spline of degree ``d - 1`` (proof of seed Thm 3.1).
+
+    Only integral curves of degree >= 2: the derivative of a rational curve is not
+    a B-spline of the same kind, and a degree-0 curve is outside the model.
+    """
+    if curve.is_rational:
+        raise ValueError("the derivative of a rational curve is not a B-spline curve")
+    if curve.degree < 2:
+        raise ValueError("the derivative of a degree-1 curve has degree 0, outside the model")
+    pts = derivative_control_points(curve.control_points, curve.knots, curve.degree, 1)[1]
+    return BSplineCurve(curve.degree - 1, curve.knots[1:-1], pts)
+
+
+def insert_knot(curve: BSplineCurve, t: float, times: int = 1) -> BSplineCurve:
+    """Insert the knot ``t`` ``times`` times (Boehm; Piegl & Tiller A5.1).
+
+    The shape is unchanged; rational curves are refined in homogeneous coordinates.
+    The multiplicity may not exceed the degree inside the domain.
+    """
+    u = float(check_parameters(curve, t)[0])
+    p, knots, pw = curve.degree, curve.knots, curve.homogeneous
+    if times < 0:
+        raise ValueError(f"times must be >= 0, got {times}")
+    s = int(np.count_nonzero(knots == u))
+    if times == 0:
+        return curve
+    if s + times > p:
+        raise ValueError(f"knot {u!r} would reach multiplicity {s + times} > degree {p}")
+    k = int(np.searchsorted(knots, u, side="right") - 1)
+    n = pw.shape[0] - 1
+    qk = np.concatenate([knots[: k + 1], np.full(times, u), knots[k + 1 :]])
+    qw = np.empty((n + times + 1, pw.shape[1]))
+    qw[: k - p + 1] = pw[: k - p + 1]
+    qw[k - s + times :] = pw[k - s :]
+    rw = pw[k - p : k - s + 1].copy()
+    lo = k - p
+    for j in range(1, times + 1):
+        lo = k - p + j
+        for i in range(p - j - s + 1):
+            alpha = (u - knots[lo + i]) / (knots[i + k + 1] - knots[lo + i])
+            rw[i] = alpha * rw[i + 1] + (1.0 - alpha) * rw[i]
+        qw[lo] = rw[0]
+        qw[k + times - j - s] = rw[p - j - s]
+    for i in range(lo + 1, k - s):
+        qw[i] = rw[i - lo]
+    return BSplineCurve.from_homogeneous(p, qk, qw, curve.is_rational)
+
+
+def _with_multiplicity(curve: BSplineCurve, u: float) -> tuple[BSplineCurve, int, int]:
+    """The curve refined so ``u`` has multiplicity >= degree, and the first/last index of ``u``."""
+    s = int(np.count_nonzero(curve.knots == u))
+    c = insert_knot(curve, u, curve.degree - s) if s < curve.degree else curve
+    idx = np.flatnonzero(c.knots == u)
+    return c, int(idx[0]), int(idx[-1])
+
+
+def right_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
+    """The piece on ``[t, t_{m-d}]``, clamped at ``t`` (the subdivision of seed Thm 3.5).
+
+    Its first control points are the de Boor points ``b_r^d, b_r^{d-1}, ..`` at ``t``
+    and its knot vector is ``[t]*(d+1), t_{r+1}, ..`` (erratum E3: the seed's
+    interior formulas must read their knot differences here).
+    """
+    u = float(check_parameters(curve, t)[0])
+    if u >= curve.domain[1]:
+        raise ParameterError(f"no curve is left to the right of the end {u!r}")
+    c, _, b = _with_multiplicity(curve, u)
+    p = c.degree
+    knots = np.concatenate([np.full(p + 1, u), c.knots[b + 1 :]])
+    return BSplineCurve.from_homogeneous(p, knots, c.homogeneous[b - p :], c.is_rational)
+
+
+def left_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
+    """The piece on ``[t_d, t]``, clamped at ``t``; its last control point is ``C(t)``."""
+    u = float(check_parameters(curve, t)[0])
+    if u <= curve.domain[0]:
+        raise ParameterError(f"no curve is left to the left of the start {u!r}")
+    c, a, _ = _with_multiplicity(curve, u)
+    p = c.degree
+    knots = np.concatenate([c.knots[:a], np.full(p + 1, u)])
+    return BSplineCurve.from_homogeneous(p, knots, c.homogeneous[:a], c.is_rational)
+
+
+def split(curve: BSplineCurve, t: float) -> tuple[BSplineCurve, BSplineCurve]:
+    """Split at an interior parameter into the pieces on ``[t_d, t]`` and ``[t, t_{m-d}]``."""
+    return left_piece(curve, t), right_piece(curve, t)

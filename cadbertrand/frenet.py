@@ -1,0 +1,157 @@
+"""The Frenet apparatus: tangent, principal normal, binormal, curvature, torsion.
+
+From derivatives: ``T = C'/|C'|``, ``B = C' x C'' / |C' x C''|``, ``N = B x T``,
+``kappa = |C' x C''| / |C'|^3``, ``tau = det(C', C'', C''') / |C' x C''|^2``.
+
+Where the curvature vanishes (a straight run, an inflection) the normal, binormal
+and torsion are undefined: they are NaN and ``valid`` is False there; nothing is
+guessed. Where the speed vanishes the tangent is undefined too (``regular`` False).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .bspline import check_parameters, derivatives
+from .curve import BSplineCurve
+
+__all__ = ["FrenetFrame", "FrenetMethod", "frame_from_derivatives", "frenet"]
+
+#: Sine of the angle between C' and C'' below which the normal counts as undefined.
+#: The normal's angular rounding error is about machine epsilon divided by this
+#: sine, so 1e-10 keeps every reported normal within about 1e-6 rad of the truth.
+DEFAULT_CURVATURE_RTOL = 1e-10
+#: Speed ``|C'|`` times the domain length, relative to the curve's size, below which
+#: the speed counts as zero.
+DEFAULT_SPEED_RTOL = 1e-12
+
+
+class FrenetMethod(enum.Enum):
+    """How :func:`frenet` computes the apparatus."""
+
+    #: Vectorized derivatives through the derivative control points (any t, any curve).
+    DERIVATIVES = "derivatives"
+    #: The seed's closed forms: Thm 3.3 at the start, Thm 3.4 at the end, Thm 3.5
+    #: (subdivision) inside, errata E1-E3 corrected; see :mod:`cadbertrand.closed_form`.
+    CLOSED_FORM = "closed-form"
+
+
+@dataclass(frozen=True)
+class FrenetFrame:
+    """The Frenet apparatus at one or more parameters.
+
+    Attributes
+    ----------
+    t : (m,) float or float
+    point, tangent, normal, binormal : (m, 3) float or (3,) float
+    curvature, torsion, speed : (m,) float or float
+    valid : (m,) bool or bool
+        True where the curvature is non-zero, so normal, binormal and torsion are
+        defined; they are NaN elsewhere (curvature is then reported, ~0).
+    regular : (m,) bool or bool
+        True where the speed is non-zero (the tangent is defined).
+
+    Scalar-shaped fields come from a scalar parameter.
+    """
+
+    t: NDArray[np.float64]
+    point: NDArray[np.float64]
+    tangent: NDArray[np.float64]
+    normal: NDArray[np.float64]
+    binormal: NDArray[np.float64]
+    curvature: NDArray[np.float64]
+    torsion: NDArray[np.float64]
+    speed: NDArray[np.float64]
+    valid: NDArray[np.bool_]
+    regular: NDArray[np.bool_]
+
+    def records(self) -> list[dict[str, object]]:
+        """One JSON-ready dict per parameter; undefined quantities are ``None``."""
+        fields = ("point", "tangent", "normal", "binormal", "curvature", "torsion")
+        cols = {f: np.atleast_1d(getattr(self, f)) for f in ("t", *fields)}
+        for f in ("point", "tangent", "normal", "binormal"):
+            cols[f] = cols[f].reshape(-1, 3)
+        out = []
+        for i in range(cols["t"].size):
+            rec: dict[str, object] = {"t": float(cols["t"][i])}
+            for f in fields:
+                v = cols[f][i]
+                if np.all(np.isfinite(v)):
+                    rec[f] = v.tolist() if v.ndim else float(v)
+                else:
+                    rec[f] = None
+            out.append(rec)
+        return out
+
+
+def frame_from_derivatives(
+    t: NDArray[np.float64],
+    d: NDArray[np.float64],
+    scale: float,
+    domain_length: float,
+    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
+) -> FrenetFrame:
+    """Assemble the apparatus from ``d = (C, C', C'', C''')``, each (m, 3) float."""
+    p, d1, d2, d3 = d[0], d[1], d[2], d[3]
+    speed = np.linalg.norm(d1, axis=-1)
+    c = np.cross(d1, d2)
+    cn = np.linalg.norm(c, axis=-1)
+    regular = speed * domain_length > DEFAULT_SPEED_RTOL * max(scale, np.finfo(float).tiny)
+    valid = regular & (cn > curvature_rtol * speed * np.linalg.norm(d2, axis=-1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tangent = np.where(regular[:, None], d1 / speed[:, None], np.nan)
+        kappa = np.where(regular, cn / speed**3, np.nan)
+        kappa = np.where(regular & ~valid, 0.0, kappa)
+        binormal = np.where(valid[:, None], c / cn[:, None], np.nan)
+        normal = np.cross(binormal, tangent)
+        torsion = np.where(valid, np.einsum("ij,ij->i", c, d3) / cn**2, np.nan)
+    return FrenetFrame(t, p, tangent, normal, binormal, kappa, torsion, speed, valid, regular)
+
+
+def _unwrap(frame: FrenetFrame) -> FrenetFrame:
+    return FrenetFrame(*(getattr(frame, f)[0] for f in frame.__dataclass_fields__))
+
+
+def frenet(
+    curve: BSplineCurve,
+    t: ArrayLike,
+    *,
+    method: FrenetMethod | str = FrenetMethod.DERIVATIVES,
+    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
+) -> FrenetFrame:
+    """The Frenet apparatus of ``curve`` at ``t``.
+
+    Parameters
+    ----------
+    curve : BSplineCurve
+    t : float or (m,) array_like of float
+        Parameters in ``curve.domain``, ends and knots included. At an interior
+        knot the right-hand limit is taken (as OpenCascade does), at the domain's
+        end the left-hand one.
+    method : FrenetMethod or str
+        ``"derivatives"`` (default, vectorized) or ``"closed-form"`` (the seed's
+        Thms 3.3-3.5, corrected; a per-parameter reference path).
+    curvature_rtol : float
+        The normal is undefined where ``|C' x C''| <= curvature_rtol |C'| |C''|``.
+
+    Returns
+    -------
+    FrenetFrame
+        Scalars for a scalar ``t``; ``(m, 3)`` / ``(m,)`` arrays otherwise.
+    """
+    method = FrenetMethod(method)
+    scalar = np.ndim(t) == 0
+    u = check_parameters(curve, t)
+    a, b = curve.domain
+    if method is FrenetMethod.CLOSED_FORM:
+        from .closed_form import frenet_closed_form
+
+        frame = frenet_closed_form(curve, u, curvature_rtol)
+    else:
+        d = derivatives(curve, u, 3)
+        frame = frame_from_derivatives(u, d, curve.scale, b - a, curvature_rtol)
+    return _unwrap(frame) if scalar else frame
