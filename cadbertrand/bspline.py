@@ -10,6 +10,7 @@ the end of the domain ``t_{m-d}`` is evaluated on the last span, from the left.
 
 from __future__ import annotations
 
+from itertools import pairwise
 from math import comb
 
 import numpy as np
@@ -20,6 +21,7 @@ from .errors import ParameterError
 
 __all__ = [
     "check_parameters",
+    "component_derivatives",
     "derivative_control_points",
     "derivative_curve",
     "derivatives",
@@ -33,7 +35,7 @@ __all__ = [
 
 # Parameters per block in the vectorized evaluators: keeps the (degree, block)
 # temporaries in cache and bounds memory for million-point queries.
-_BLOCK = 8192
+_BLOCK = 16384
 
 
 def check_parameters(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
@@ -101,13 +103,9 @@ def derivative_control_points(
 
 
 def _basis_rows(
-    knots: NDArray[np.float64],
-    degree: int,
-    u: NDArray[np.float64],
-    span: NDArray[np.intp],
-    low: int,
+    knots: NDArray[np.float64], degree: int, u: NDArray[np.float64], span: int, low: int
 ) -> list[NDArray[np.float64]]:
-    """Non-zero basis functions of degrees ``low..degree`` at ``u``.
+    """Non-zero basis functions of degrees ``low..degree`` at ``u`` on one span ``r``.
 
     Entry ``j - low`` is ``(j + 1, m)``: ``N_{r-j+s, j}(u)`` for ``s = 0..j``, the
     triangle of the Cox-de Boor recursion (seed eq. 2.1), vectorized over the
@@ -115,18 +113,23 @@ def _basis_rows(
     positive on a non-empty span.
     """
     p = degree
-    idx = np.arange(1, p + 1)[:, None]
-    left = u[None, :] - knots[span[None, :] + 1 - idx]  # left[j-1] = u - t_{r+1-j}
-    right = knots[span[None, :] + idx] - u[None, :]  # right[j-1] = t_{r+j} - u
+    idx = np.arange(1, p + 1)
+    left = u[None, :] - knots[span + 1 - idx][:, None]  # left[j-1] = u - t_{r+1-j}
+    right = knots[span + idx][:, None] - u[None, :]  # right[j-1] = t_{r+j} - u
     row = np.ones((1, u.size))
     rows = [row] if low == 0 else []
     for j in range(1, p + 1):
         rr = right[:j]
         ll = left[j - 1 :: -1] if j > 1 else left[:1]
-        temp = row / (rr + ll)
-        new = np.zeros((j + 1, u.size))
-        new[:j] = rr * temp
-        new[1:] += ll * temp
+        # rr[s] + ll[s] = t_{r+1+s} - t_{r+1-j+s}: a constant of the span
+        s = np.arange(j)
+        inv = 1.0 / (knots[span + 1 + s] - knots[span + 1 - j + s])
+        temp = row * inv[:, None]
+        new = np.empty((j + 1, u.size))
+        np.multiply(rr[:1], temp[:1], out=new[:1])
+        np.multiply(ll[-1:], temp[-1:], out=new[j:])
+        if j > 1:
+            np.add(rr[1:] * temp[1:], ll[:-1] * temp[:-1], out=new[1:j])
         row = new
         if j >= low:
             rows.append(row)
@@ -136,21 +139,36 @@ def _basis_rows(
 def _homogeneous_derivatives(
     curve: BSplineCurve, u: NDArray[np.float64], order: int
 ) -> NDArray[np.float64]:
-    """``(order + 1, m, dim)``: derivatives of the (homogeneous) polynomial curve."""
+    """``(order + 1, dim, m)``: derivatives of the (homogeneous) polynomial curve.
+
+    Parameters are grouped by span; on a span the control points are fixed, so each
+    derivative is one small matrix product of the derivative control points
+    ``b^(k)_{r-d} .. b^(k)_{r-k}`` with the basis (A3.2 of Piegl & Tiller). The
+    product's summation order may depend on the block size, so a scalar and an
+    array query agree to a few ulps, not always bit for bit.
+    """
     d = curve.degree
+    top = min(order, d)
     dcp = _cached_dcp(curve, order)
     span = find_spans(curve, u)
     dim = curve.homogeneous.shape[1]
-    out = np.zeros((order + 1, u.size, dim))
-    top = min(order, d)
-    rows = _basis_rows(curve.knots, d, u, span, d - top)
-    for r in range(top + 1):
-        basis = rows[top - r]  # degree d - r, shape (d - r + 1, m)
-        pts = dcp[r]
-        acc = out[r]
-        first = span - d
-        for s in range(d - r + 1):
-            acc += basis[s][:, None] * pts[first + s]
+    perm = None
+    if u.size > 1 and np.any(span[1:] < span[:-1]):
+        perm = np.argsort(span, kind="stable")
+        u, span = u[perm], span[perm]
+    out = np.zeros((order + 1, dim, u.size))
+    cuts = np.r_[0, np.flatnonzero(np.diff(span)) + 1, u.size]
+    for lo, hi in pairwise(cuts.tolist()):
+        r = int(span[lo])
+        for c0 in range(lo, hi, _BLOCK):
+            c1 = min(c0 + _BLOCK, hi)
+            rows = _basis_rows(curve.knots, d, u[c0:c1], r, d - top)
+            for k in range(top + 1):
+                np.matmul(dcp[k][r - d : r - k + 1].T, rows[top - k], out=out[k, :, c0:c1])
+    if perm is not None:
+        unsorted = np.empty_like(out)
+        unsorted[:, :, perm] = out
+        out = unsorted
     return out
 
 
@@ -160,6 +178,27 @@ def _cached_dcp(curve: BSplineCurve, order: int) -> list[NDArray[np.float64]]:
     if key not in cache:
         cache[key] = derivative_control_points(curve.homogeneous, curve.knots, curve.degree, key)
     return cache[key]
+
+
+def component_derivatives(
+    curve: BSplineCurve, u: NDArray[np.float64], order: int
+) -> NDArray[np.float64]:
+    """``(order + 1, 3, m)``: ``C .. C^(order)`` by coordinate rows, at checked ``u`` ((m,)).
+
+    The layout the frame assembly works in; :func:`derivatives` is the public form.
+    Rational curves: the Leibniz rule on the homogeneous derivatives.
+    """
+    h = _homogeneous_derivatives(curve, u, order)
+    if curve.weights is None:
+        return h
+    a, w = h[:, :3], h[:, 3]
+    out = np.empty((order + 1, 3, u.size))
+    for k in range(order + 1):
+        v = a[k].copy()
+        for i in range(1, k + 1):
+            v -= comb(k, i) * w[i] * out[k - i]
+        out[k] = v / w[0]
+    return out
 
 
 def derivatives(curve: BSplineCurve, t: ArrayLike, order: int = 3) -> NDArray[np.float64]:
@@ -186,19 +225,7 @@ def derivatives(curve: BSplineCurve, t: ArrayLike, order: int = 3) -> NDArray[np
         raise ValueError(f"order must be >= 0, got {order}")
     scalar = np.ndim(t) == 0
     u = check_parameters(curve, t)
-    out = np.empty((order + 1, u.size, 3))
-    for lo in range(0, u.size, _BLOCK):
-        sl = slice(lo, lo + _BLOCK)
-        h = _homogeneous_derivatives(curve, u[sl], order)
-        if curve.weights is None:
-            out[:, sl] = h
-            continue
-        a, w = h[..., :3], h[..., 3]
-        for k in range(order + 1):
-            v = a[k].copy()
-            for i in range(1, k + 1):
-                v -= comb(k, i) * w[i][:, None] * out[k - i, sl]
-            out[k, sl] = v / w[0][:, None]
+    out = np.ascontiguousarray(component_derivatives(curve, u, order).transpose(0, 2, 1))
     return out[:, 0] if scalar else out
 
 
@@ -210,15 +237,22 @@ def evaluate(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
 def derivative_curve(curve: BSplineCurve) -> BSplineCurve:
     """The first derivative as a B-spline of degree ``d - 1`` (proof of seed Thm 3.1).
 
-    Only integral curves of degree >= 2: the derivative of a rational curve is not
-    a B-spline of the same kind, and a degree-0 curve is outside the model.
+    Only integral curves of degree >= 2 without C0 knots: the derivative of a
+    rational curve is not a B-spline of the same kind, a degree-0 curve is outside
+    the model, and at a knot of multiplicity ``d`` the derivative jumps.
     """
     if curve.is_rational:
         raise ValueError("the derivative of a rational curve is not a B-spline curve")
     if curve.degree < 2:
         raise ValueError("the derivative of a degree-1 curve has degree 0, outside the model")
-    pts = derivative_control_points(curve.control_points, curve.knots, curve.degree, 1)[1]
-    return BSplineCurve(curve.degree - 1, curve.knots[1:-1], pts)
+    k, d = curve.knots, curve.degree
+    a, b = curve.domain
+    values, counts = np.unique(k[(k > a) & (k < b)], return_counts=True)
+    if np.any(counts >= d):
+        at = float(values[np.argmax(counts >= d)])
+        raise ValueError(f"the curve is only C0 at the knot {at!r}: its derivative jumps there")
+    pts = derivative_control_points(curve.control_points, k, d, 1)[1]
+    return BSplineCurve(d - 1, k[1:-1], pts)
 
 
 def insert_knot(curve: BSplineCurve, t: float, times: int = 1) -> BSplineCurve:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
@@ -17,7 +18,7 @@ import numpy as np
 from .curve import BSplineCurve
 from .errors import CadBertrandError
 from .frenet import FrenetFrame, frenet
-from .sources import dumps_records, load_curve
+from .sources import atomic_write, dumps_records, load_curve
 
 __all__ = ["main"]
 
@@ -98,11 +99,21 @@ def _cmd_frame(args: argparse.Namespace) -> int:
     curve = load_curve(args.curve)
     u = resolve_parameters(curve, args.at, args.samples)
     frame = frenet(curve, u, method=args.method)
-    if args.json:
-        print(dumps_records(frame.records()))
-    else:
-        print(format_frames(frame))
+    text = dumps_records(frame.records()) if args.json else format_frames(frame)
+    emit(text, args.output)
     return 0
+
+
+def emit(text: str, output: str | None) -> None:
+    """Print ``text``, or write it (atomically) to ``output`` when given."""
+    if output is None:
+        print(text)
+        return
+
+    def write(tmp: str) -> None:
+        Path(tmp).write_text(text + "\n", encoding="utf-8")
+
+    atomic_write(output, write)
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -114,7 +125,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 FRAME_EXAMPLE = """\
 examples:
   cadbertrand frame example:paper-3.10 --at 0 --at 0.5 --at end
-  cadbertrand frame part.step:1 --samples 11 --json
+  cadbertrand frame part.step:1 --samples 11 --json -o frames.json
 """
 
 DEMO_EXAMPLE = """\
@@ -160,6 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="vectorized derivatives (default) or the seed's closed forms (Thms 3.3-3.5)",
     )
     p.add_argument("--json", action="store_true", help="print JSON records instead of a table")
+    p.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of printing")
     p.set_defaults(func=_cmd_frame)
 
     p = sub.add_parser(

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .bspline import check_parameters, derivatives
+from .bspline import check_parameters, component_derivatives
 from .curve import BSplineCurve
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_derivatives", "frenet"]
@@ -95,21 +95,48 @@ def frame_from_derivatives(
     domain_length: float,
     curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
 ) -> FrenetFrame:
-    """Assemble the apparatus from ``d = (C, C', C'', C''')``, each (m, 3) float."""
-    p, d1, d2, d3 = d[0], d[1], d[2], d[3]
-    speed = np.linalg.norm(d1, axis=-1)
-    c = np.cross(d1, d2)
-    cn = np.linalg.norm(c, axis=-1)
+    """Assemble the apparatus from ``d``: (4, m, 3) float, the point and derivatives 1-3."""
+    return frame_from_components(t, d.transpose(0, 2, 1), scale, domain_length, curvature_rtol)
+
+
+def frame_from_components(
+    t: NDArray[np.float64],
+    d: NDArray[np.float64],
+    scale: float,
+    domain_length: float,
+    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
+) -> FrenetFrame:
+    """The same from ``d``: (4, 3, m) float, coordinate rows of the point and derivatives.
+
+    One pass of plain arithmetic per quantity on contiguous rows; then the
+    undefined entries are marked and blanked.
+    """
+    (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = d[1], d[2], d[3]
+    speed = np.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+    acc = np.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
+    cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
+    cn2 = cx * cx + cy * cy + cz * cz
+    cn = np.sqrt(cn2)
     regular = speed * domain_length > DEFAULT_SPEED_RTOL * max(scale, np.finfo(float).tiny)
-    valid = regular & (cn > curvature_rtol * speed * np.linalg.norm(d2, axis=-1))
+    valid = regular & (cn > curvature_rtol * speed * acc)
     with np.errstate(divide="ignore", invalid="ignore"):
-        tangent = np.where(regular[:, None], d1 / speed[:, None], np.nan)
-        kappa = np.where(regular, cn / speed**3, np.nan)
-        kappa = np.where(regular & ~valid, 0.0, kappa)
-        binormal = np.where(valid[:, None], c / cn[:, None], np.nan)
-        normal = np.cross(binormal, tangent)
-        torsion = np.where(valid, np.einsum("ij,ij->i", c, d3) / cn**2, np.nan)
-    return FrenetFrame(t, p, tangent, normal, binormal, kappa, torsion, speed, valid, regular)
+        tx, ty, tz = x1 / speed, y1 / speed, z1 / speed
+        bx, by, bz = cx / cn, cy / cn, cz / cn
+        kappa = cn / (speed * speed * speed)
+        torsion = (cx * x3 + cy * y3 + cz * z3) / cn2
+    tangent = np.stack([tx, ty, tz], axis=1)
+    binormal = np.stack([bx, by, bz], axis=1)
+    normal = np.stack([by * tz - bz * ty, bz * tx - bx * tz, bx * ty - by * tx], axis=1)
+    if not valid.all():
+        bad = ~valid
+        normal[bad] = np.nan
+        binormal[bad] = np.nan
+        torsion[bad] = np.nan
+        kappa[bad & regular] = 0.0
+        kappa[~regular] = np.nan
+        tangent[~regular] = np.nan
+    point = np.ascontiguousarray(d[0].T)
+    return FrenetFrame(t, point, tangent, normal, binormal, kappa, torsion, speed, valid, regular)
 
 
 def _unwrap(frame: FrenetFrame) -> FrenetFrame:
@@ -152,6 +179,6 @@ def frenet(
 
         frame = frenet_closed_form(curve, u, curvature_rtol)
     else:
-        d = derivatives(curve, u, 3)
-        frame = frame_from_derivatives(u, d, curve.scale, b - a, curvature_rtol)
+        d = component_derivatives(curve, u, 3)
+        frame = frame_from_components(u, d, curve.scale, b - a, curvature_rtol)
     return _unwrap(frame) if scalar else frame

@@ -15,6 +15,10 @@ the edge's parameter range, in the curve's own direction and parametrization
 
 from __future__ import annotations
 
+import os
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -168,6 +172,25 @@ def from_occ(obj: Any) -> BSplineCurve:
     raise CurveError(f"cannot make a curve of a {type(obj).__name__}; expected an edge or a curve")
 
 
+@contextmanager
+def quiet_kernel() -> Iterator[None]:
+    """Silence what OCCT prints on the process's stdout (parse errors, statistics).
+
+    OCCT writes through C++ streams, below Python's ``sys.stdout``, so file
+    descriptor 1 itself is pointed at the null device for the duration.
+    """
+    sys.stdout.flush()
+    saved = os.dup(1)
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(null)
+
+
 def read_step_edges(path: str) -> list[Any]:
     """The distinct edges of a STEP file, in OCCT's exploration order (OCP ``TopoDS_Edge``)."""
     from OCP.IFSelect import IFSelect_RetDone
@@ -178,9 +201,12 @@ def read_step_edges(path: str) -> list[Any]:
     from OCP.TopTools import TopTools_IndexedMapOfShape
 
     reader = STEPControl_Reader()
-    if reader.ReadFile(path) != IFSelect_RetDone:
+    with quiet_kernel():
+        status = reader.ReadFile(path)
+        if status == IFSelect_RetDone:
+            reader.TransferRoots()
+    if status != IFSelect_RetDone:
         raise InputFileError(f"{path}: not a readable STEP file")
-    reader.TransferRoots()
     shape = reader.OneShape()
     found = TopTools_IndexedMapOfShape()
     if not shape.IsNull():

@@ -1,0 +1,107 @@
+"""The apparatus on curves whose answer is known in closed form, and invariances.
+
+* The twisted cubic ``(t, t^2, t^3)`` is exactly a cubic B-spline (Bezier points by
+  blossoming), with a non-unit-speed parameter: ``kappa = |r' x r''| / |r'|^3`` with
+  ``r' x r'' = (6t^2, -6t, 2)`` and ``tau = 3 / (9t^4 + 9t^2 + 1)``.
+* A circular helix of radius ``r`` and pitch ``2 pi c`` has ``kappa = r / (r^2 + c^2)``
+  and ``tau = c / (r^2 + c^2)`` with the normal pointing at the axis. build123d's
+  ``Helix`` is a degree-12 B-spline within about 1e-10 of it, so its curvature and
+  torsion are within 1e-7 relative (measured: 2e-8 and 4e-8).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from cadbertrand import BSplineCurve, frenet, load_curve, to_occ
+
+from .conftest import angle, curves, occ_apparatus, sample_parameters
+
+
+def twisted_cubic(a: float, b: float) -> BSplineCurve:
+    def blossom(u1, u2, u3):
+        return [(u1 + u2 + u3) / 3, (u1 * u2 + u1 * u3 + u2 * u3) / 3, u1 * u2 * u3]
+
+    pts = [blossom(a, a, a), blossom(a, a, b), blossom(a, b, b), blossom(b, b, b)]
+    return BSplineCurve(3, [a] * 4 + [b] * 4, pts)
+
+
+@pytest.mark.parametrize("method", ["derivatives", "closed-form"])
+@pytest.mark.parametrize(("a", "b"), [(-1.0, 1.0), (0.2, 2.5), (-3.0, -0.5)])
+def test_twisted_cubic(method, a, b):
+    c = twisted_cubic(a, b)
+    t = np.linspace(a, b, 41)
+    f = frenet(c, t, method=method)
+    assert np.allclose(f.point, np.c_[t, t**2, t**3], rtol=0, atol=1e-13 * max(1, abs(b)) ** 3)
+    d1 = np.c_[np.ones_like(t), 2 * t, 3 * t**2]
+    cr = np.c_[6 * t**2, -6 * t, 2 * np.ones_like(t)]
+    kappa = np.linalg.norm(cr, axis=1) / np.linalg.norm(d1, axis=1) ** 3
+    tau = 3 / (9 * t**4 + 9 * t**2 + 1)
+    assert np.all(f.valid)
+    assert np.allclose(f.curvature, kappa, rtol=1e-12, atol=0)
+    assert np.allclose(f.torsion, tau, rtol=1e-10, atol=0)
+    binormal = cr / np.linalg.norm(cr, axis=1)[:, None]
+    assert max(angle(x, y) for x, y in zip(f.binormal, binormal, strict=True)) <= 1e-12
+
+
+def test_build123d_helix_is_a_helix():
+    h = load_curve("example:helix")
+    assert h.degree == 12 and h.n_control_points == 90
+    r, c = 3.0, 5.0 / (2 * np.pi)
+    a, b = h.domain
+    t = np.r_[np.linspace(a, b, 301), np.unique(h.knots)]  # knots included: C1 there
+    f = frenet(h, t)
+    assert np.allclose(f.curvature, r / (r * r + c * c), rtol=1e-7, atol=0)
+    assert np.allclose(f.torsion, c / (r * r + c * c), rtol=1e-7, atol=0)
+    to_axis = -np.c_[f.point[:, :2], np.zeros(t.size)]
+    to_axis /= np.linalg.norm(to_axis, axis=1)[:, None]
+    assert max(angle(x, y) for x, y in zip(f.normal, to_axis, strict=True)) <= 1e-8
+
+
+def test_build123d_helix_at_its_knots_matches_occt():
+    """The helix has knots of multiplicity 11 (C1): evaluating exactly there is real."""
+    h = load_curve("example:helix")
+    geom = to_occ(h)
+    for t in np.unique(h.knots):
+        ref = occ_apparatus(geom, float(t))
+        f = frenet(h, float(t))
+        assert angle(f.tangent, ref["tangent"]) <= 1e-9
+        assert angle(f.normal, ref["normal"]) <= 1e-9
+        assert abs(f.curvature - ref["curvature"]) <= 1e-9 * ref["curvature"]
+        assert abs(f.torsion - ref["torsion"]) <= 1e-9 * (f.curvature + abs(f.torsion))
+
+
+@given(curves(rational=None, clamped=None), st.floats(0.01, 100), st.floats(-100, 100))
+def test_invariance_under_affine_reparametrization(curve, scale, shift):
+    """kappa, tau, T, N do not depend on the parameter's speed or origin."""
+    other = BSplineCurve(
+        curve.degree, curve.knots * scale + shift, curve.control_points, curve.weights
+    )
+    u = sample_parameters(curve)
+    u2 = u * scale + shift  # the same rounding as the knots: a knot stays a knot
+    f, g = frenet(curve, u), frenet(other, u2)
+    ok = f.valid & g.valid & (np.abs(f.curvature) * curve.scale > 1e-6)
+    assert np.allclose(f.curvature[ok], g.curvature[ok], rtol=1e-7)
+    tol = 1e-6 * (f.curvature[ok] + np.abs(f.torsion[ok]))
+    assert np.all(np.abs(f.torsion[ok] - g.torsion[ok]) <= tol)
+
+
+@given(curves(min_degree=3, rational=None, clamped=None))
+def test_rigid_motion_and_mirror(curve):
+    """A rotation keeps kappa and tau; a mirror keeps kappa and flips tau."""
+    rng = np.random.default_rng(0)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    if np.linalg.det(q) < 0:
+        q[:, 0] *= -1
+    mirror = np.diag([1.0, 1.0, -1.0])
+    u = sample_parameters(curve)
+    f = frenet(curve, u)
+    for m, sign in ((q, 1.0), (q @ mirror, -1.0)):
+        g = frenet(curve.with_control_points(curve.control_points @ m.T + 5.0), u)
+        ok = f.valid & g.valid
+        assert np.allclose(g.curvature[ok], f.curvature[ok], rtol=1e-8)
+        tol = 1e-7 * (f.curvature[ok] + np.abs(f.torsion[ok]))
+        assert np.all(np.abs(g.torsion[ok] - sign * f.torsion[ok]) <= tol)

@@ -1,0 +1,157 @@
+"""The command line, run as a user runs it: the console script in a subprocess."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cadbertrand import frenet, load_curve
+
+EXE = Path(sys.executable).with_name("cadbertrand")
+
+
+def run(*args, cwd=None):
+    return subprocess.run(
+        [str(EXE), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300
+    )
+
+
+def write_json(path: Path, data) -> Path:
+    path.write_text(data if isinstance(data, str) else json.dumps(data))
+    return path
+
+
+GOOD = {
+    "degree": 3,
+    "knots": [0, 0, 0, 0, 0.5, 1, 1, 1, 1],
+    "control_points": [[0, 0, 0], [1, 2, 0], [2, 2, 1], [3, 0, 2], [4, 1, 3]],
+}
+
+
+def test_frame_json_matches_the_library(tmp_path):
+    src = write_json(tmp_path / "c.json", GOOD)
+    res = run("frame", src, "--at", "0", "--at", "0.5", "--at", "end", "--json")
+    assert res.returncode == 0, res.stderr
+    records = json.loads(res.stdout)
+    ref = frenet(load_curve(GOOD), np.array([0.0, 0.5, 1.0]))
+    assert [r["t"] for r in records] == [0.0, 0.5, 1.0]
+    for r, i in zip(records, range(3), strict=True):
+        assert np.allclose(r["normal"], ref.normal[i], rtol=0, atol=1e-15)
+        assert r["torsion"] == pytest.approx(ref.torsion[i], rel=1e-15)
+        assert set(r) == {"t", "point", "tangent", "normal", "binormal", "curvature", "torsion"}
+
+
+def test_frame_table_and_samples():
+    res = run("frame", "example:paper-3.10", "--samples", "3")
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.count("t = ") == 3
+    assert "torsion" in res.stdout and "curvature" in res.stdout
+
+
+def test_undefined_normal_is_null_in_json(tmp_path):
+    line = {"degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 0, 0], [1, 1, 1]]}
+    src = write_json(tmp_path / "line.json", line)
+    res = run("frame", src, "--json", "--samples", "2")
+    assert res.returncode == 0
+    recs = json.loads(res.stdout)
+    assert all(r["normal"] is None and r["binormal"] is None and r["torsion"] is None for r in recs)
+    assert all(r["curvature"] == 0.0 for r in recs)
+    table = run("frame", src, "--samples", "1")
+    assert "undefined" in table.stdout and "zero curvature" in table.stdout
+
+
+def test_frame_output_file(tmp_path):
+    out = tmp_path / "frames.json"
+    res = run("frame", "example:paper-3.10", "--json", "-o", out)
+    assert res.returncode == 0 and res.stdout == ""
+    assert len(json.loads(out.read_text())) == 5
+
+
+def test_json_and_paper_example_do_not_import_a_cad_kernel(tmp_path):
+    src = write_json(tmp_path / "c.json", GOOD)
+    code = (
+        "import sys\n"
+        "from cadbertrand.cli import main\n"
+        f"assert main(['frame', {str(src)!r}, '--json']) == 0\n"
+        "assert main(['frame', 'example:paper-3.10']) == 0\n"
+        "heavy = [m for m in sys.modules if m.split('.')[0] in "
+        "('OCP', 'build123d', 'cadquery', 'trimesh', 'matplotlib')]\n"
+        "assert not heavy, heavy\n"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+
+
+def _bad_cases(tmp_path: Path):
+    def j(name, data):
+        return write_json(tmp_path / name, data)
+
+    unreadable = tmp_path / "bad.step"
+    unreadable.write_text("this is not ISO-10303-21\n")
+    return {
+        "truncated json": ["frame", j("t.json", '{"degree": 3, "knots": [0, 0')],
+        "malformed json": ["frame", j("m.json", "{degree: 3}")],
+        "NaN": ["frame", j("nan.json", json.dumps(GOOD).replace("[1, 2, 0]", "[NaN, 2, 0]"))],
+        "infinite": [
+            "frame",
+            j("inf.json", json.dumps(GOOD).replace("[1, 2, 0]", "[1e999, 2, 0]")),
+        ],
+        "decreasing knots": [
+            "frame",
+            j("dec.json", {**GOOD, "knots": [0, 0, 0, 0, 0.5, 0.2, 1, 1, 1]}),
+        ],
+        "knot count": ["frame", j("count.json", {**GOOD, "knots": [0, 0, 0, 0, 1, 1, 1, 1]})],
+        "degree 0": ["frame", j("deg.json", {**GOOD, "degree": 0})],
+        "2-D points": ["frame", j("2d.json", {**GOOD, "control_points": [[0, 0]] * 5})],
+        "zero weight": ["frame", j("w.json", {**GOOD, "weights": [1, 1, 0, 1, 1]})],
+        "negative weight": ["frame", j("w2.json", {**GOOD, "weights": [1, 1, -2, 1, 1]})],
+        "outside domain": ["frame", "example:paper-3.10", "--at", "1.5"],
+        "nan parameter": ["frame", "example:paper-3.10", "--at", "nan"],
+        "missing file": ["frame", tmp_path / "nope.json"],
+        "missing step": ["frame", tmp_path / "nope.step"],
+        "unreadable step": ["frame", unreadable],
+        "unknown example": ["frame", "example:klein-bottle"],
+        "unknown source": ["frame", tmp_path / "curve.txt"],
+        "bad option": ["frame", "example:paper-3.10", "--samples", "zero"],
+        "unwritable output": [
+            "frame",
+            "example:paper-3.10",
+            "-o",
+            tmp_path / "no" / "dir" / "f.json",
+        ],
+    }
+
+
+def test_bad_input_one_line_exit_2_nothing_written(tmp_path):
+    cases = _bad_cases(tmp_path)
+    before = set(os.listdir(tmp_path))
+    for name, args in cases.items():
+        res = run(*args, cwd=tmp_path)
+        assert res.returncode == 2, (name, res.returncode, res.stdout, res.stderr)
+        lines = res.stderr.strip().splitlines()
+        assert len(lines) == 1, (name, res.stderr)
+        assert "Traceback" not in res.stderr and res.stdout == "", name
+    assert set(os.listdir(tmp_path)) == before  # no output, no temporary left behind
+
+
+def test_messages_name_the_problem(tmp_path):
+    cases = _bad_cases(tmp_path)
+    expect = {
+        "decreasing knots": "non-decreasing",
+        "knot count": "knot count",
+        "degree 0": "degree",
+        "2-D points": "3-D",
+        "zero weight": "weight 2",
+        "outside domain": "outside the domain",
+        "unknown example": "unknown example",
+        "missing file": "no such file",
+        "unreadable step": "STEP",
+    }
+    for name, word in expect.items():
+        assert word in run(*cases[name]).stderr, name
