@@ -8,6 +8,7 @@ and imports it only when called.
 
 from __future__ import annotations
 
+from .bertrand import pair_at
 from .bspline import derivative_curve, derivatives, evaluate, insert_knot, split
 from .curve import BSplineCurve
 from .errors import (
@@ -18,6 +19,16 @@ from .errors import (
     ParameterError,
 )
 from .frenet import FrenetFrame, FrenetMethod, frenet
+from .mate import (
+    Classification,
+    CurveKind,
+    MateReport,
+    MateResult,
+    PairCheck,
+    bertrand_mate,
+    check_pair,
+    classify,
+)
 from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge
 from .sources import EXAMPLES, load_curve, save_curve
 
@@ -27,12 +38,20 @@ __all__ = [
     "EXAMPLES",
     "BSplineCurve",
     "CadBertrandError",
+    "Classification",
     "CurveError",
+    "CurveKind",
     "DegenerateGeometryError",
     "FrenetFrame",
     "FrenetMethod",
     "InputFileError",
+    "MateReport",
+    "MateResult",
+    "PairCheck",
     "ParameterError",
+    "bertrand_mate",
+    "check_pair",
+    "classify",
     "derivative_curve",
     "derivatives",
     "evaluate",
@@ -40,6 +59,7 @@ __all__ = [
     "from_occ",
     "insert_knot",
     "load_curve",
+    "pair_at",
     "save_curve",
     "split",
     "to_build123d",

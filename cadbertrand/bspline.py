@@ -28,6 +28,7 @@ __all__ = [
     "evaluate",
     "find_spans",
     "insert_knot",
+    "leading_points_matrix",
     "left_piece",
     "right_piece",
     "split",
@@ -255,19 +256,13 @@ def derivative_curve(curve: BSplineCurve) -> BSplineCurve:
     return BSplineCurve(d - 1, k[1:-1], pts)
 
 
-def insert_knot(curve: BSplineCurve, t: float, times: int = 1) -> BSplineCurve:
-    """Insert the knot ``t`` ``times`` times (Boehm; Piegl & Tiller A5.1).
-
-    The shape is unchanged; rational curves are refined in homogeneous coordinates.
-    The multiplicity may not exceed the degree inside the domain.
-    """
-    u = float(check_parameters(curve, t)[0])
-    p, knots, pw = curve.degree, curve.knots, curve.homogeneous
-    if times < 0:
-        raise ValueError(f"times must be >= 0, got {times}")
+def _insert(
+    knots: NDArray[np.float64], p: int, pw: NDArray[np.float64], u: float, times: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Boehm's insertion (Piegl & Tiller A5.1) on ``(n + 1, D)`` rows of any width."""
     s = int(np.count_nonzero(knots == u))
     if times == 0:
-        return curve
+        return knots, pw
     if s + times > p:
         raise ValueError(f"knot {u!r} would reach multiplicity {s + times} > degree {p}")
     k = int(np.searchsorted(knots, u, side="right") - 1)
@@ -287,15 +282,34 @@ def insert_knot(curve: BSplineCurve, t: float, times: int = 1) -> BSplineCurve:
         qw[k + times - j - s] = rw[p - j - s]
     for i in range(lo + 1, k - s):
         qw[i] = rw[i - lo]
-    return BSplineCurve.from_homogeneous(p, qk, qw, curve.is_rational)
+    return qk, qw
 
 
-def _with_multiplicity(curve: BSplineCurve, u: float) -> tuple[BSplineCurve, int, int]:
-    """The curve refined so ``u`` has multiplicity >= degree, and the first/last index of ``u``."""
-    s = int(np.count_nonzero(curve.knots == u))
-    c = insert_knot(curve, u, curve.degree - s) if s < curve.degree else curve
-    idx = np.flatnonzero(c.knots == u)
-    return c, int(idx[0]), int(idx[-1])
+def insert_knot(curve: BSplineCurve, t: float, times: int = 1) -> BSplineCurve:
+    """Insert the knot ``t`` ``times`` times (Boehm; Piegl & Tiller A5.1).
+
+    The shape is unchanged; rational curves are refined in homogeneous coordinates.
+    The multiplicity may not exceed the degree inside the domain.
+    """
+    u = float(check_parameters(curve, t)[0])
+    if times < 0:
+        raise ValueError(f"times must be >= 0, got {times}")
+    qk, qw = _insert(curve.knots, curve.degree, curve.homogeneous, u, times)
+    return BSplineCurve.from_homogeneous(curve.degree, qk, qw, curve.is_rational)
+
+
+def _piece(
+    knots: NDArray[np.float64], p: int, pw: NDArray[np.float64], u: float, right: bool
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Knots and rows of the piece right (or left) of ``u``, clamped at ``u``."""
+    s = int(np.count_nonzero(knots == u))
+    qk, qw = _insert(knots, p, pw, u, max(p - s, 0))
+    idx = np.flatnonzero(qk == u)
+    if right:
+        b = int(idx[-1])
+        return np.concatenate([np.full(p + 1, u), qk[b + 1 :]]), qw[b - p :]
+    a = int(idx[0])
+    return np.concatenate([qk[:a], np.full(p + 1, u)]), qw[:a]
 
 
 def right_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
@@ -308,10 +322,8 @@ def right_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
     u = float(check_parameters(curve, t)[0])
     if u >= curve.domain[1]:
         raise ParameterError(f"no curve is left to the right of the end {u!r}")
-    c, _, b = _with_multiplicity(curve, u)
-    p = c.degree
-    knots = np.concatenate([np.full(p + 1, u), c.knots[b + 1 :]])
-    return BSplineCurve.from_homogeneous(p, knots, c.homogeneous[b - p :], c.is_rational)
+    knots, rows = _piece(curve.knots, curve.degree, curve.homogeneous, u, right=True)
+    return BSplineCurve.from_homogeneous(curve.degree, knots, rows, curve.is_rational)
 
 
 def left_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
@@ -319,12 +331,34 @@ def left_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
     u = float(check_parameters(curve, t)[0])
     if u <= curve.domain[0]:
         raise ParameterError(f"no curve is left to the left of the start {u!r}")
-    c, a, _ = _with_multiplicity(curve, u)
-    p = c.degree
-    knots = np.concatenate([c.knots[:a], np.full(p + 1, u)])
-    return BSplineCurve.from_homogeneous(p, knots, c.homogeneous[:a], c.is_rational)
+    knots, rows = _piece(curve.knots, curve.degree, curve.homogeneous, u, right=False)
+    return BSplineCurve.from_homogeneous(curve.degree, knots, rows, curve.is_rational)
 
 
 def split(curve: BSplineCurve, t: float) -> tuple[BSplineCurve, BSplineCurve]:
     """Split at an interior parameter into the pieces on ``[t_d, t]`` and ``[t, t_{m-d}]``."""
     return left_piece(curve, t), right_piece(curve, t)
+
+
+def leading_points_matrix(curve: BSplineCurve, t: float, count: int) -> NDArray[np.float64]:
+    """``(count, n + 1)``: the leading control points of the piece at ``t`` as a linear
+    map of the curve's control points (weights held fixed).
+
+    Row ``i`` gives ``P_i = sum_j A_ij b_j``: at the end of the domain the mirrored
+    last points of the left-hand piece (``b_n, b_{n-1}, ..`` on a clamped end),
+    elsewhere the first points of the right-hand piece (``b_0, b_1, ..`` at a
+    clamped start; the de Boor points ``b_r^d, b_r^{d-1}, ..`` inside, seed Thm 3.5).
+    For a rational curve the map acts on Cartesian points: with the weights fixed,
+    ``P_i = sum_j H_ij w_j b_j / sum_j H_ij w_j`` where ``H`` is the subdivision of
+    the homogeneous points.
+    """
+    u = float(check_parameters(curve, t)[0])
+    n1 = curve.n_control_points
+    eye = np.eye(n1)
+    at_end = u == curve.domain[1]
+    _, rows = _piece(curve.knots, curve.degree, eye, u, right=not at_end)
+    h = rows[::-1][:count] if at_end else rows[:count]
+    if curve.weights is None:
+        return h
+    hw = h * curve.weights[None, :]
+    return hw / hw.sum(axis=1, keepdims=True)

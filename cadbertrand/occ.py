@@ -28,10 +28,13 @@ from .errors import CurveError, InputFileError
 
 __all__ = [
     "from_occ",
+    "read_step_edges",
+    "read_step_names",
     "to_build123d",
     "to_cadquery",
     "to_occ",
     "to_occ_edge",
+    "write_step",
 ]
 
 
@@ -189,6 +192,64 @@ def quiet_kernel() -> Iterator[None]:
         os.dup2(saved, 1)
         os.close(saved)
         os.close(null)
+
+
+def write_step(path: str, shapes: list[tuple[str, Any]]) -> None:
+    """Write named OCP shapes (edges, faces, solids) to one STEP file, atomically.
+
+    Each ``(name, shape)`` becomes a product of that name (XCAF), which build123d,
+    CadQuery and CAD programs show as the part's name.
+    """
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.STEPControl import STEPControl_AsIs
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
+    from .sources import atomic_write
+
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    for name, shape in shapes:
+        label = tool.AddShape(shape, False)
+        TDataStd_Name.Set_s(label, TCollection_ExtendedString(name))
+    writer = STEPCAFControl_Writer()
+    writer.SetNameMode(True)
+
+    def write(tmp: str) -> None:
+        with quiet_kernel():
+            ok = writer.Transfer(doc, STEPControl_AsIs) and writer.Write(tmp) == IFSelect_RetDone
+        if not ok:
+            raise OSError(f"OpenCascade could not write {path}")
+
+    atomic_write(path, write)
+
+
+def read_step_names(path: str) -> list[str]:
+    """The product names of a STEP file's top-level shapes, in order."""
+    from OCP.STEPCAFControl import STEPCAFControl_Reader
+    from OCP.TCollection import TCollection_ExtendedString
+    from OCP.TDataStd import TDataStd_Name
+    from OCP.TDF import TDF_LabelSequence
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
+    reader = STEPCAFControl_Reader()
+    reader.SetNameMode(True)
+    with quiet_kernel():
+        reader.ReadFile(path)
+        reader.Transfer(doc)
+    labels = TDF_LabelSequence()
+    XCAFDoc_DocumentTool.ShapeTool_s(doc.Main()).GetFreeShapes(labels)
+    names = []
+    for i in range(1, labels.Length() + 1):
+        attr = TDataStd_Name()
+        found = labels.Value(i).FindAttribute(TDataStd_Name.GetID_s(), attr)
+        names.append(attr.Get().ToExtString() if found else "")
+    return names
 
 
 def read_step_edges(path: str) -> list[Any]:

@@ -155,3 +155,85 @@ def test_messages_name_the_problem(tmp_path):
     }
     for name, word in expect.items():
         assert word in run(*cases[name]).stderr, name
+
+
+def test_pair_mate_check_end_to_end(tmp_path):
+    pair = tmp_path / "pair.json"
+    res = run(
+        "pair", "example:paper-3.10", "--at", "start", "--k", "1", "--through", "4,0,3", "-o", pair
+    )
+    assert res.returncode == 0, res.stderr
+    assert np.allclose(
+        load_curve(pair).control_points, [[4, 0, 3], [2, -1, 5], [1, 1, 4], [3, 3, 6]], atol=1e-14
+    )
+    step = tmp_path / "pair.step"
+    res = run(
+        "pair", "example:paper-3.10", "--at", "0.4", "--theta", "0.7", "--offset", "1", "-o", step
+    )
+    assert res.returncode == 0, res.stderr
+    second = load_curve(step)
+    n1 = frenet(load_curve("example:paper-3.10"), 0.4).normal
+    assert np.linalg.norm(np.cross(frenet(second, 0.4).normal, n1)) <= 1e-9
+
+    mate = tmp_path / "mate.json"
+    res = run("mate", "example:helix", "--distance", "1", "-o", mate, "--json")
+    assert res.returncode == 0, res.stderr
+    report = json.loads(res.stdout)
+    assert report["kind"] == "circular helix" and report["is_bertrand_pair"] is True
+    assert report["max_deviation"] <= 1e-6
+    assert run("check", "example:helix", mate).returncode == 0
+    checked = run("check", "example:paper-3.10", pair, "--json")
+    assert checked.returncode == 1 and json.loads(checked.stdout)["is_pair"] is False
+
+
+def test_mate_of_a_non_bertrand_curve_says_so(tmp_path):
+    twisted = write_json(
+        tmp_path / "tc.json",
+        {
+            "degree": 3,
+            "knots": [-1, -1, -1, -1, 1, 1, 1, 1],
+            "control_points": [
+                [-1, 1, -1],
+                [-1 / 3, -1 / 3, 1 / 3],
+                [1 / 3, -1 / 3, -1 / 3],
+                [1, 1, 1],
+            ],
+        },
+    )
+    res = run("mate", twisted, "--distance", "0.2", "-o", tmp_path / "m.step")
+    assert res.returncode == 0, res.stderr
+    assert "not Bertrand" in res.stdout and "warning:" in res.stdout
+    assert (tmp_path / "m.step").exists()
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["pair", "example:paper-3.10", "--at", "start", "-o", "{tmp}/p.txt"],
+        ["pair", "example:paper-3.10", "--at", "2", "-o", "{tmp}/p.json"],
+        ["pair", "example:paper-3.10", "--at", "start", "--through", "1,2", "-o", "{tmp}/p.json"],
+        [
+            "pair",
+            "example:paper-3.10",
+            "--at",
+            "start",
+            "--offset",
+            "1",
+            "--through",
+            "1,2,3",
+            "-o",
+            "{tmp}/p.json",
+        ],
+        ["pair", "example:paper-3.10", "-o", "{tmp}/p.json"],
+        ["mate", "example:paper-3.10", "--distance", "nan", "-o", "{tmp}/m.json"],
+        ["mate", "example:paper-3.10", "--distance", "1", "--tol", "-1", "-o", "{tmp}/m.json"],
+        ["mate", "example:paper-3.10", "--distance", "1", "-o", "{tmp}/missing/m.json"],
+        ["check", "example:paper-3.10", "{tmp}/nope.json"],
+        ["check", "example:paper-3.10"],
+    ],
+)
+def test_pair_commands_bad_input(tmp_path, args):
+    res = run(*[a.replace("{tmp}", str(tmp_path)) for a in args])
+    assert res.returncode == 2, (args, res.stdout, res.stderr)
+    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr
+    assert list(tmp_path.iterdir()) == []

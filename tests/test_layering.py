@@ -17,7 +17,7 @@ import cadbertrand
 
 HEAVY = ("OCP", "build123d", "cadquery", "trimesh", "matplotlib")
 PACKAGE = Path(cadbertrand.__file__).parent
-CORE = ["curve", "bspline", "frenet", "closed_form", "errors"]
+CORE = ["curve", "bspline", "frenet", "closed_form", "errors", "bertrand", "mate"]
 # modules that may reach the kernel, and only through a lazy import
 ADAPTER_MODULES = {"occ"}
 

@@ -1,0 +1,173 @@
+"""Whole-curve Bertrand mates and the pair checker, against OCCT and build123d.
+
+Oracles: build123d's own ``Helix(radius=2)`` for the mate of the radius-3 helix
+(points projected onto it with OCCT's ``GeomAPI_ProjectPointOnCurve``), OCCT's
+``Geom_OffsetCurve`` for the offset of a planar curve, and OCCT's
+``GeomAPI_PointsToBSpline`` for the control-point economy. Deviations are checked
+on parameters of this test's own choosing, not the report's.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from cadbertrand import (
+    BSplineCurve,
+    CurveKind,
+    DegenerateGeometryError,
+    bertrand_mate,
+    check_pair,
+    classify,
+    evaluate,
+    frenet,
+    from_occ,
+    load_curve,
+    to_occ,
+)
+
+TOL = 1e-6
+
+
+def twisted_cubic(a=-1.0, b=1.0):
+    def blossom(u1, u2, u3):
+        return [(u1 + u2 + u3) / 3, (u1 * u2 + u1 * u3 + u2 * u3) / 3, u1 * u2 * u3]
+
+    return BSplineCurve(
+        3,
+        [a] * 4 + [b] * 4,
+        [blossom(a, a, a), blossom(a, a, b), blossom(a, b, b), blossom(b, b, b)],
+    )
+
+
+# a convex planar cubic in z = 1 (its curvature never vanishes)
+PLANAR = BSplineCurve(
+    3,
+    [0, 0, 0, 0, 0.5, 1, 1, 1, 1],
+    [[0, 0, 1], [1, 2, 1], [3, 2.5, 1], [5, 1, 1], [5.5, -1, 1]],
+)
+
+
+def _own_deviation(curve, mate, distance, n=997):
+    t = np.linspace(*curve.domain, n)  # evenly spaced, independent of the report's sampling
+    f = frenet(curve, t)
+    return float(np.linalg.norm(evaluate(mate, t) - (f.point + distance * f.normal), axis=1).max())
+
+
+@pytest.fixture(scope="module")
+def helix_mate():
+    return bertrand_mate(load_curve("example:helix"), 1.0, TOL)
+
+
+def test_helix_mate_is_the_radius_2_helix(helix_mate):
+    import build123d as bd
+    from OCP.GeomAPI import GeomAPI_ProjectPointOnCurve
+    from OCP.gp import gp_Pnt
+
+    mate, report = helix_mate
+    assert report.classification.kind is CurveKind.CIRCULAR_HELIX
+    assert report.is_bertrand_pair and not report.warnings
+    assert report.max_deviation <= TOL
+    helix = load_curve("example:helix")
+    assert _own_deviation(helix, mate, 1.0) <= TOL
+    # build123d's own coaxial helix of radius 2, same pitch
+    ref = to_occ(from_occ(bd.Helix(pitch=5, height=20, radius=2)))
+    worst = 0.0
+    for p in evaluate(mate, np.linspace(*mate.domain, 301)):
+        proj = GeomAPI_ProjectPointOnCurve(gp_Pnt(*p), ref)
+        worst = max(worst, proj.LowerDistance())
+    # tol plus build123d's own approximation of the helices (about 1e-10)
+    assert worst <= TOL + 1e-9
+
+
+def test_planar_mate_is_the_in_plane_offset():
+    from OCP.Geom import Geom_OffsetCurve
+    from OCP.gp import gp_Dir
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mate, report = bertrand_mate(PLANAR, 0.3, TOL)
+    assert report.classification.kind is CurveKind.PLANAR and report.is_bertrand_pair
+    # OCCT's offset curve: C(t) + d (T x V) / |T x V| with V the plane normal; this
+    # curve turns right (clockwise) seen from +z, so its normal is T x (+z)
+    offset = Geom_OffsetCurve(to_occ(PLANAR), 0.3, gp_Dir(0, 0, 1))
+    t = np.linspace(*PLANAR.domain, 211)
+    ref = np.array([[offset.Value(x).X(), offset.Value(x).Y(), offset.Value(x).Z()] for x in t])
+    f = frenet(PLANAR, t)
+    assert np.allclose(np.einsum("ij,ij->i", f.normal, np.cross(f.tangent, [0, 0, 1])), 1.0)
+    assert np.abs(evaluate(mate, t) - ref).max() <= TOL
+    assert np.allclose(evaluate(mate, t)[:, 2], 1.0, atol=1e-12)  # stays in the plane
+
+
+def test_twisted_cubic_is_not_bertrand():
+    with pytest.warns(UserWarning, match="not a Bertrand curve"):
+        mate, report = bertrand_mate(twisted_cubic(), 0.2, TOL)
+    assert report.classification.kind is CurveKind.NOT_BERTRAND
+    assert not report.is_bertrand_pair
+    assert report.max_normal_angle > 0.1  # the offset's normals are not the curve's
+    assert report.max_deviation <= TOL  # still the offset, within tol
+    assert _own_deviation(twisted_cubic(), mate, 0.2) <= TOL
+
+
+def test_classify_kinds():
+    assert classify(PLANAR).kind is CurveKind.PLANAR
+    assert classify(load_curve("example:helix")).kind is CurveKind.CIRCULAR_HELIX
+    assert classify(twisted_cubic()).kind is CurveKind.NOT_BERTRAND
+
+
+def test_inflection_is_refused_with_its_interval():
+    s_curve = BSplineCurve(
+        3, [0, 0, 0, 0, 1, 1, 1, 1], [[0, 0, 0], [1, 1, 0], [2, -1, 0], [3, 0, 0]]
+    )
+    with pytest.raises(DegenerateGeometryError, match=r"t in \[0\.4"):
+        bertrand_mate(s_curve, 0.1)
+
+
+@pytest.mark.parametrize("tol", [1e-4, 1e-6])
+@pytest.mark.parametrize("name", ["helix", "twisted", "planar"])
+def test_no_more_control_points_than_occt(name, tol):
+    from OCP.GeomAbs import GeomAbs_C2
+    from OCP.GeomAPI import GeomAPI_PointsToBSpline
+    from OCP.gp import gp_Pnt
+    from OCP.TColgp import TColgp_Array1OfPnt
+
+    curve, dist = {
+        "helix": (load_curve("example:helix"), 1.0),
+        "twisted": (twisted_cubic(), 0.2),
+        "planar": (PLANAR, 0.3),
+    }[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        mate, report = bertrand_mate(curve, dist, tol)
+    assert report.max_deviation <= tol
+    t = np.linspace(*curve.domain, 400)
+    f = frenet(curve, t)
+    pts = f.point + dist * f.normal
+    arr = TColgp_Array1OfPnt(1, len(pts))
+    for i, p in enumerate(pts, start=1):
+        arr.SetValue(i, gp_Pnt(*p))
+    occ = GeomAPI_PointsToBSpline(arr, 3, 8, GeomAbs_C2, tol).Curve()
+    assert mate.n_control_points <= occ.NbPoles()
+
+
+def test_check_pair(helix_mate):
+    mate, _ = helix_mate
+    helix = load_curve("example:helix")
+    res = check_pair(helix, mate)
+    assert res.is_pair
+    assert abs(res.distance_min - 1.0) <= TOL and abs(res.distance_max - 1.0) <= TOL
+    # a circular helix and its coaxial mate: the tangents differ by a constant angle
+    r1, r2, c = 3.0, 2.0, 5 / (2 * np.pi)
+    expected = np.arccos((r1 * r2 + c * c) / np.hypot(r1, c) / np.hypot(r2, c))
+    assert abs(res.angle_min - expected) <= 1e-6 and abs(res.angle_max - expected) <= 1e-6
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        offset, _ = bertrand_mate(twisted_cubic(), 0.2)
+    bad = check_pair(twisted_cubic(), offset)
+    assert not bad.is_pair and bad.max_normal_angle > 0.1
+    planar_mate, _ = bertrand_mate(PLANAR, 0.3)
+    assert check_pair(PLANAR, planar_mate).is_pair
+    # a translated copy (Thm 3.9) shares normals but is no whole-curve Bertrand pair
+    assert not check_pair(PLANAR, PLANAR.translated([0, 1, 0])).is_pair
