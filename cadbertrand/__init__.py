@@ -29,7 +29,9 @@ from .mate import (
     check_pair,
     classify,
 )
-from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge
+from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge, write_step
+from .plot import plot_curves
+from .shapes import bertrand_strip, tube, write_stl
 from .sources import EXAMPLES, load_curve, save_curve
 
 __version__ = "0.1.0"
@@ -50,6 +52,7 @@ __all__ = [
     "PairCheck",
     "ParameterError",
     "bertrand_mate",
+    "bertrand_strip",
     "check_pair",
     "classify",
     "derivative_curve",
@@ -60,10 +63,14 @@ __all__ = [
     "insert_knot",
     "load_curve",
     "pair_at",
+    "plot_curves",
     "save_curve",
     "split",
     "to_build123d",
     "to_cadquery",
     "to_occ",
     "to_occ_edge",
+    "tube",
+    "write_step",
+    "write_stl",
 ]

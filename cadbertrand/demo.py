@@ -1,32 +1,121 @@
-"""``cadbertrand demo``: the main job, end to end, on the built-in examples."""
+"""``cadbertrand demo``: the main job end to end, on the seed's example and a helix.
+
+1. The seed's Example 3.10: its cubic, the Frenet apparatus at 0, 1/2, 1, and the
+   corrected Bertrand pair at ``t = 0`` (``theta = 0, k = 1, c0 = (4, 0, 3)``), next
+   to the printed one (erratum E5).
+2. build123d's ``Helix(pitch=5, height=20, radius=3)`` and its mate at distance 1,
+   with tubes around both and the strip of common normals between them.
+
+Everything is written into one folder: JSON curves, STEP (curves as named edges,
+tubes, strip), STL (tubes and strip) and a PNG.
+"""
 
 from __future__ import annotations
 
 import argparse
+import time
+from pathlib import Path
 
 import numpy as np
 
+from .bertrand import pair_at
+from .errors import InputFileError
 from .frenet import frenet
-from .sources import load_curve
+from .sources import load_curve, save_curve
 
 __all__ = ["run_demo"]
 
+PRINTED_PAIR = [[4, 0, 3], [2, -1, 5], [3, 3, 6], [3, 4, 10]]
+TUBE_RADIUS = 0.25
+
+
+def _normal_gap(a, b, t: float) -> float:
+    """``|N_a(t) x N_b(t)|``: 0 where the principal normals are parallel."""
+    return float(np.linalg.norm(np.cross(frenet(a, t).normal, frenet(b, t).normal)))
+
 
 def run_demo(args: argparse.Namespace) -> int:
-    """Print the Frenet apparatus of the seed's Example 3.10 and of build123d's helix."""
-    from .cli import format_frames
+    """Run the demonstration into ``args.output`` and print a summary with the paths."""
+    from .cli import Progress, format_frames
+    from .mate import bertrand_mate
+    from .occ import to_occ_edge, write_step
+    from .plot import plot_curves
+    from .shapes import bertrand_strip, tube, write_stl
+
+    start = time.perf_counter()
+    folder = Path(args.output)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputFileError(f"{folder}: cannot create the demo folder ({exc.strerror})") from None
+    written: list[Path] = []
+    progress = Progress(8, "demo")
+
+    def out(name: str) -> str:
+        path = folder / name
+        written.append(path)
+        progress.step(name)
+        return str(path)
 
     paper = load_curve("example:paper-3.10")
-    print("Seed Example 3.10: the cubic b0..b3 = (4,2,2), (2,1,4), (3,4,1), (3,5,5) on [0, 1]")
-    print(format_frames(frenet(paper, np.array([0.0, 0.5, 1.0]))))
-    print()
-    helix = load_curve("example:helix")
-    a, b = helix.domain
+    print("== The seed's Example 3.10: b0..b3 = (4,2,2), (2,1,4), (3,4,1), (3,5,5) on [0, 1]")
+    print(format_frames(frenet(paper, np.array([0.0, 0.5, 1.0]), method="closed-form")))
+    pair = pair_at(paper, "start", theta=0.0, k=1.0, through=[4, 0, 3])
+    printed = paper.with_control_points(PRINTED_PAIR)
+    corrected_pts = ", ".join(f"({', '.join(f'{x:g}' for x in p)})" for p in pair.control_points)
+    print(f"\nBertrand pair at t = 0 (theta = 0, k = 1, c0 = (4,0,3)): c0..c3 = {corrected_pts}")
     print(
-        f"build123d Helix(pitch=5, height=20, radius=3): degree {helix.degree}, "
-        f"{helix.n_control_points} poles; exact values kappa = 3/(9 + (5/2pi)^2) = "
-        f"{3 / (9 + (5 / (2 * np.pi)) ** 2):.12g}, tau = (5/2pi)/(9 + (5/2pi)^2) = "
-        f"{(5 / (2 * np.pi)) / (9 + (5 / (2 * np.pi)) ** 2):.12g}"
+        "Erratum E5: the seed prints c2 = (3,3,6), c3 = (3,4,10). That pair's normals at t = 0 "
+        f"differ: |N1 x N2| = {_normal_gap(paper, printed, 0.0):.3f} (at t = 1: "
+        f"{_normal_gap(paper, printed, 1.0):.1e}); the corrected pair's: "
+        f"{_normal_gap(paper, pair, 0.0):.1e}."
     )
-    print(format_frames(frenet(helix, np.linspace(a, b, 3))))
+    save_curve(paper, out("paper-3.10.json"))
+    save_curve(pair, out("paper-3.10-pair.json"))
+    write_step(
+        out("paper-3.10.step"),
+        [("paper-3.10", to_occ_edge(paper)), ("paper-3.10-pair", to_occ_edge(pair))],
+    )
+
+    helix = load_curve("example:helix")
+    mate, report = bertrand_mate(helix, 1.0)
+    c = report.classification
+    print(
+        f"\n== build123d Helix(pitch=5, height=20, radius=3): degree {helix.degree}, "
+        f"{helix.n_control_points} poles; a {c.kind.value}"
+    )
+    a, b = helix.domain
+    f = frenet(helix, np.linspace(a, b, 5))
+    r, h = 3.0, 5.0 / (2 * np.pi)
+    kappa, tau = r / (r * r + h * h), h / (r * r + h * h)
+    print(
+        f"curvature {f.curvature.min():.9f} .. {f.curvature.max():.9f} (exact {kappa:.9f}), "
+        f"torsion {f.torsion.min():.9f} .. {f.torsion.max():.9f} (exact {tau:.9f})"
+    )
+    print(
+        f"mate at distance 1: degree {report.degree}, {report.n_control_points} poles, "
+        f"max deviation {report.max_deviation:.2e}, "
+        f"normals within {report.max_normal_angle:.1e} rad, "
+        f"Bertrand pair: {'yes' if report.is_bertrand_pair else 'no'}"
+    )
+    save_curve(helix, out("helix.json"))
+    save_curve(mate, out("helix-mate.json"))
+    tubes = [tube(helix, TUBE_RADIUS), tube(mate, TUBE_RADIUS)]
+    strip = bertrand_strip(helix, mate)
+    write_step(
+        out("helix.step"),
+        [
+            ("helix", to_occ_edge(helix)),
+            ("helix-mate", to_occ_edge(mate)),
+            ("helix-tube", tubes[0]),
+            ("helix-mate-tube", tubes[1]),
+            ("bertrand-strip", strip),
+        ],
+    )
+    write_stl(out("helix.stl"), [*tubes, strip], 0.02 * TUBE_RADIUS)
+    plot_curves(out("helix.png"), [helix, mate], ["helix", "mate (d = 1)"], normals_between=(0, 1))
+    progress.close()
+    print(f"\nwrote {len(written)} files in {time.perf_counter() - start:.1f} s:")
+    for path in written:
+        print(f"  {path}")
     return 0
