@@ -19,17 +19,9 @@ from .errors import (
     ParameterError,
 )
 from .frenet import FrenetFrame, FrenetMethod, frenet
-from .mate import (
-    Classification,
-    CurveKind,
-    MateReport,
-    MateResult,
-    PairCheck,
-    bertrand_mate,
-    check_pair,
-    classify,
-)
+from .mate import Classification, CurveKind, MateReport, MateResult, bertrand_mate, classify
 from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge, write_step
+from .pair_check import PairCheck, check_pair
 from .plot import plot_curves
 from .shapes import bertrand_strip, tube, write_stl
 from .sources import EXAMPLES, load_curve, save_curve

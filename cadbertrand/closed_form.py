@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 
 from .bspline import left_piece, right_piece
 from .curve import BSplineCurve
-from .frenet import FrenetFrame, frame_from_derivatives
+from .frenet import FrenetFrame, frame_from_components
 
 __all__ = ["end_derivatives", "frenet_at_end", "frenet_at_start", "frenet_closed_form"]
 
@@ -237,17 +237,17 @@ def frenet_closed_form(
     the same criteria as the derivative path; for integral curves the frame,
     curvature and torsion are then those of Thm 3.3 / 3.4 on the clamped piece.
     """
-    d = np.empty((4, u.size, 3))
+    d = np.empty((4, 3, u.size))
     exact: list[tuple[Vec, Vec, Vec, float, float] | None] = []
     for i, ti in enumerate(u):
         piece, at_end = _piece(curve, float(ti))
-        d[:, i] = end_derivatives(piece, at_end)
+        d[:, :, i] = end_derivatives(piece, at_end)
         if curve.is_rational:
             exact.append(None)
         else:
             exact.append((frenet_at_end if at_end else frenet_at_start)(piece))
     a, b = curve.domain
-    frame = frame_from_derivatives(u, d, curve.scale, b - a, curvature_rtol)
+    frame = frame_from_components(u, d, curve.scale, b - a, curvature_rtol)
     for i, e in enumerate(exact):
         if e is None or not frame.valid[i]:
             continue

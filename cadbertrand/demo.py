@@ -36,7 +36,7 @@ def _normal_gap(a, b, t: float) -> float:
 
 def run_demo(args: argparse.Namespace) -> int:
     """Run the demonstration into ``args.output`` and print a summary with the paths."""
-    from .cli import Progress, format_frames
+    from .cli.common import Progress, format_frames
     from .mate import bertrand_mate
     from .occ import to_occ_edge, write_step
     from .plot import plot_curves

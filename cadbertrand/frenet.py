@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from .bspline import check_parameters, component_derivatives
 from .curve import BSplineCurve
 
-__all__ = ["FrenetFrame", "FrenetMethod", "frame_from_derivatives", "frenet"]
+__all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
 #: Sine of the angle between C' and C'' below which the normal counts as undefined.
 #: The normal's angular rounding error is about machine epsilon divided by this
@@ -88,17 +88,6 @@ class FrenetFrame:
         return out
 
 
-def frame_from_derivatives(
-    t: NDArray[np.float64],
-    d: NDArray[np.float64],
-    scale: float,
-    domain_length: float,
-    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
-) -> FrenetFrame:
-    """Assemble the apparatus from ``d``: (4, m, 3) float, the point and derivatives 1-3."""
-    return frame_from_components(t, d.transpose(0, 2, 1), scale, domain_length, curvature_rtol)
-
-
 def frame_from_components(
     t: NDArray[np.float64],
     d: NDArray[np.float64],
@@ -106,7 +95,8 @@ def frame_from_components(
     domain_length: float,
     curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
 ) -> FrenetFrame:
-    """The same from ``d``: (4, 3, m) float, coordinate rows of the point and derivatives.
+    """Assemble the apparatus from ``d``: (4, 3, m) float, coordinate rows of the point
+    and derivatives 1-3.
 
     One pass of plain arithmetic per quantity on contiguous rows; then the
     undefined entries are marked and blanked.

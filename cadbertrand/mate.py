@@ -1,4 +1,4 @@
-"""Whole-curve Bertrand mates ``alpha + lambda N`` and a Bertrand-pair checker.
+"""Whole-curve Bertrand mates ``alpha + lambda N``, fitted and measured.
 
 A curve has a Bertrand mate along its whole length iff it is planar (every
 distance: the planar offset) or satisfies ``a kappa + b tau = 1`` with constants
@@ -31,9 +31,7 @@ __all__ = [
     "CurveKind",
     "MateReport",
     "MateResult",
-    "PairCheck",
     "bertrand_mate",
-    "check_pair",
     "classify",
 ]
 
@@ -72,7 +70,7 @@ class Classification:
     residual: float
 
 
-def _check_samples(curve: BSplineCurve, per_span: int) -> NDArray[np.float64]:
+def check_samples(curve: BSplineCurve, per_span: int) -> NDArray[np.float64]:
     """Dense parameters: ends, knots and ``per_span`` points in each non-empty span."""
     a, b = curve.domain
     k = np.unique(curve.knots[(curve.knots >= a) & (curve.knots <= b)])
@@ -95,7 +93,7 @@ def classify(curve: BSplineCurve, rtol: float = SHAPE_RTOL, samples: int = 64) -
     flat = float(sv[-1] / sv[0]) if sv[0] > 0 else 0.0
     if flat <= 1e-10:
         return Classification(CurveKind.PLANAR, None, None, flat)
-    f = frenet(curve, _check_samples(curve, samples))
+    f = frenet(curve, check_samples(curve, samples))
     if not f.valid.all():
         return Classification(CurveKind.NOT_BERTRAND, None, None, float("inf"))
     kappa, tau = f.curvature, f.torsion
@@ -248,7 +246,7 @@ def _fit_adaptive(
             np.clip(np.searchsorted(br, check_t[err > tol], side="right") - 1, 0, br.size - 2)
         )
         knots = np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2])
-        extra = _check_samples(BSplineCurve(p, knots, np.zeros((knots.size - p - 1, 3))), 8)
+        extra = check_samples(BSplineCurve(p, knots, np.zeros((knots.size - p - 1, 3))), 8)
         fresh = np.setdiff1d(extra, check_t)
         if fresh.size:
             check_t = np.r_[check_t, fresh]
@@ -299,7 +297,7 @@ def bertrand_mate(
         raise ParameterError(f"tol must be a positive number, got {tol!r}")
     if curve.degree < 2:
         raise DegenerateGeometryError("a degree-1 curve has no principal normal")
-    check_t = _check_samples(curve, check_per_span)
+    check_t = check_samples(curve, check_per_span)
     _require_normal(curve, check_t)
 
     def offset(t: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -364,136 +362,3 @@ def bertrand_mate(
         warnings=tuple(notes),
     )
     return MateResult(mate, report)
-
-
-@dataclass(frozen=True)
-class PairCheck:
-    """What :func:`check_pair` measured.
-
-    Attributes
-    ----------
-    is_pair : bool
-    samples : int
-        Parameters of ``a`` examined (those with a defined normal).
-    max_miss : float
-        Largest distance between ``a``'s normal line and ``b`` (0 where they meet).
-    max_normal_angle : float
-        Largest angle (rad) between the normal lines of ``a`` and ``b`` where they meet.
-    distance_min, distance_max : float
-        Range of the signed distance ``lambda`` along ``a``'s normal to ``b``.
-    angle_min, angle_max : float
-        Range of the angle (rad) between the tangents at corresponding points.
-    """
-
-    is_pair: bool
-    samples: int
-    max_miss: float
-    max_normal_angle: float
-    distance_min: float
-    distance_max: float
-    angle_min: float
-    angle_max: float
-    tol: float
-
-    def to_dict(self) -> dict[str, object]:
-        """A JSON-ready dict."""
-        return {k: (float(v) if isinstance(v, float) else v) for k, v in self.__dict__.items()}
-
-
-def _meeting_parameter(
-    b: BSplineCurve,
-    sb: NDArray[np.float64],
-    pb: NDArray[np.float64],
-    origin: NDArray[np.float64],
-    tangent: NDArray[np.float64],
-    binormal: NDArray[np.float64],
-) -> float:
-    """Where ``b`` crosses the normal plane of ``a`` at ``origin`` closest to its normal line.
-
-    The crossings are bracketed on the samples ``sb`` (points ``pb``) and solved with
-    Brent's method; of several, the one nearest the normal line wins. Without a
-    crossing, the sample nearest the line is returned.
-    """
-    from scipy.optimize import brentq
-
-    h = (pb - origin) @ tangent
-    off = np.abs((pb - origin) @ binormal)
-    roots = [float(s) for s in sb[h == 0]]
-    for j in np.flatnonzero(h[:-1] * h[1:] < 0):
-
-        def plane(s: float) -> float:
-            return float((evaluate(b, s) - origin) @ tangent)
-
-        roots.append(brentq(plane, sb[j], sb[j + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps))
-    if not roots:
-        return float(sb[int(np.argmin(np.hypot(h, off)))])
-    pts = evaluate(b, np.asarray(roots))
-    return roots[int(np.argmin(np.abs((pts - origin) @ binormal)))]
-
-
-def check_pair(
-    a: BSplineCurve,
-    b: BSplineCurve,
-    tol: float = 1e-6,
-    samples: int = 101,
-    angle_tol: float = 1e-4,
-) -> PairCheck:
-    """Decide whether ``a`` and ``b`` form a Bertrand pair, and report the numbers.
-
-    For ``samples`` parameters of ``a`` (those with a defined normal), the point
-    where ``a``'s normal line meets ``b`` is found: where ``b`` crosses ``a``'s normal
-    plane (bracketed on a dense sampling of ``b``, then Brent's method), the crossing
-    nearest the normal line. A pair needs, everywhere: the line meets ``b``
-    (miss <= ``tol``), the normals there are parallel (<= ``angle_tol`` rad), the
-    distance along the normal is constant (range <= ``tol``) and so is the angle
-    between the tangents (range <= ``angle_tol``).
-
-    The default ``angle_tol`` of 1e-4 rad admits mates fitted to ``tol = 1e-6``:
-    a position error ``e`` shows in the normal roughly as ``e / h^2`` over a span ``h``
-    (build123d's helix and its mate: 8e-6 rad).
-    """
-    if not (np.isfinite(tol) and tol > 0):
-        raise ParameterError(f"tol must be a positive number, got {tol!r}")
-    if samples < 2:
-        raise ParameterError(f"samples must be at least 2, got {samples}")
-    ta = np.linspace(*a.domain, samples)
-    fa = frenet(a, ta)
-    keep = np.flatnonzero(fa.valid)
-    if not keep.size:
-        raise DegenerateGeometryError("the first curve has no principal normal anywhere")
-    sb = _check_samples(b, 32)
-    pb = evaluate(b, sb)
-    s = np.array(
-        [_meeting_parameter(b, sb, pb, fa.point[i], fa.tangent[i], fa.binormal[i]) for i in keep]
-    )
-    fb = frenet(b, s)
-    rel = fb.point - fa.point[keep]
-    misses = np.abs(np.einsum("ij,ij->i", rel, fa.binormal[keep]))
-    misses = np.maximum(misses, np.abs(np.einsum("ij,ij->i", rel, fa.tangent[keep])))
-    lam = np.einsum("ij,ij->i", rel, fa.normal[keep])
-    na, nb = fa.normal[keep], fb.normal
-    normal_angles = np.arctan2(
-        np.linalg.norm(np.cross(na, nb), axis=1), np.abs(np.einsum("ij,ij->i", na, nb))
-    )
-    cos_t = np.clip(np.einsum("ij,ij->i", fa.tangent[keep], fb.tangent), -1.0, 1.0)
-    tang = np.arccos(cos_t)
-    miss = float(misses.max())
-    nang = float(normal_angles.max()) if fb.valid.all() else float("nan")
-    is_pair = bool(
-        miss <= tol
-        and np.isfinite(nang)
-        and nang <= angle_tol
-        and np.ptp(lam) <= tol
-        and np.ptp(tang) <= angle_tol
-    )
-    return PairCheck(
-        is_pair=is_pair,
-        samples=int(keep.size),
-        max_miss=miss,
-        max_normal_angle=nang,
-        distance_min=float(lam.min()),
-        distance_max=float(lam.max()),
-        angle_min=float(tang.min()),
-        angle_max=float(tang.max()),
-        tol=float(tol),
-    )

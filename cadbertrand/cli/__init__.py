@@ -1,0 +1,85 @@
+"""The ``cadbertrand`` command line.
+
+Six subcommands: ``frame``, ``pair``, ``mate``, ``check``, ``export``, ``demo``.
+Exit status: 0 success, 1 a negative answer (``check``), 2 bad input or usage (a
+one-line message on stderr, no traceback, no output file). JSON and
+``example:paper-3.10`` inputs never import OCP or build123d.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from ..errors import CadBertrandError
+from .common import Parser
+from .export import add_export_command
+from .frame import add_frame_command
+from .pairs import add_pair_commands
+
+__all__ = ["build_parser", "main"]
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from ..demo import run_demo
+
+    return run_demo(args)
+
+
+DEMO_EXAMPLE = """\
+examples:
+  cadbertrand demo
+  cadbertrand demo -o /tmp/bertrand
+"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    parser = Parser(
+        prog="cadbertrand",
+        description="Frenet apparatus and Bertrand mates of B-spline curves.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+
+    add_frame_command(sub)
+
+    p = sub.add_parser(
+        "demo",
+        help="run the demonstration",
+        description="The seed's Example 3.10 with its corrected Bertrand pair (erratum E5), and "
+        "build123d's helix with its mate at distance 1, tubes and the strip of common normals; "
+        "JSON, STEP, STL and PNG files are written into DIR.",
+        epilog=DEMO_EXAMPLE,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        default="cadbertrand-demo",
+        metavar="DIR",
+        help="the folder to write into (default ./cadbertrand-demo)",
+    )
+    p.set_defaults(func=_cmd_demo)
+    add_pair_commands(sub)
+    add_export_command(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except CadBertrandError as exc:
+        print(f"cadbertrand {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:  # pragma: no cover - interactive only
+        print("cadbertrand: interrupted", file=sys.stderr)
+        return 130
+
+
+def entry_point() -> None:  # pragma: no cover - the console script
+    """The ``cadbertrand`` console script."""
+    sys.exit(main())

@@ -1,0 +1,163 @@
+"""Shared pieces of the command line: the parser class, argument types, formatting,
+output writing and progress."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+import numpy as np
+
+from ..curve import BSplineCurve
+from ..errors import InputFileError
+from ..frenet import FrenetFrame
+from ..sources import atomic_write, save_curve
+
+__all__ = [
+    "CURVE_HELP",
+    "Parser",
+    "Progress",
+    "curve_output",
+    "emit",
+    "fmt_num",
+    "fmt_vec",
+    "format_frames",
+    "parameter",
+    "point",
+    "positive_int",
+    "resolve_parameters",
+    "write_curve",
+]
+
+CURVE_HELP = (
+    "a curve: FILE.json, FILE.step[:INDEX] (0-based edge index, default 0), "
+    "or example:NAME (paper-3.10, helix)"
+)
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line and exit with status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def parameter(text: str) -> float | str:
+    if text in ("start", "end"):
+        return text
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"not a parameter: {text!r} (a number, 'start' or 'end')"
+        ) from None
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"not a positive integer: {text!r}")
+    return value
+
+
+def resolve_parameters(
+    curve: BSplineCurve, at: Sequence[float | str] | None, samples: int | None, default: int = 5
+) -> np.ndarray:
+    """The parameters named by ``--at`` (numbers, ``start``, ``end``) and ``--samples``."""
+    a, b = curve.domain
+    values = [a if v == "start" else b if v == "end" else float(v) for v in at or []]
+    if samples is not None or not values:
+        n = samples if samples is not None else default
+        values.extend(np.linspace(a, b, n).tolist() if n > 1 else [a])
+    return np.asarray(values, dtype=float)
+
+
+def fmt_vec(v: np.ndarray) -> str:
+    if not np.all(np.isfinite(v)):
+        return "undefined"
+    return "(" + ", ".join(f"{x + 0.0: .9g}" for x in v) + ")"
+
+
+def fmt_num(x: float) -> str:
+    return f"{x:.12g}" if np.isfinite(x) else "undefined"
+
+
+def format_frames(frame: FrenetFrame) -> str:
+    """A readable table: one block per parameter."""
+    lines = []
+    for i, t in enumerate(np.atleast_1d(frame.t)):
+        note = ""
+        if not frame.regular[i]:
+            note = "  (zero speed: the frame is undefined)"
+        elif not frame.valid[i]:
+            note = "  (zero curvature: normal, binormal and torsion are undefined)"
+        lines.append(f"t = {t:.12g}{note}")
+        for name in ("point", "tangent", "normal", "binormal"):
+            lines.append(f"  {name:<10} {fmt_vec(getattr(frame, name)[i])}")
+        lines.append(f"  {'curvature':<10} {fmt_num(frame.curvature[i])}")
+        lines.append(f"  {'torsion':<10} {fmt_num(frame.torsion[i])}")
+    return "\n".join(lines)
+
+
+def emit(text: str, output: str | None) -> None:
+    """Print ``text``, or write it (atomically) to ``output`` when given."""
+    if output is None:
+        print(text)
+        return
+
+    def write(tmp: str) -> None:
+        Path(tmp).write_text(text + "\n", encoding="utf-8")
+
+    atomic_write(output, write)
+
+
+def point(text: str) -> tuple[float, float, float]:
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != 3:
+        raise argparse.ArgumentTypeError(f"not a point X,Y,Z: {text!r}")
+    return values  # type: ignore[return-value]
+
+
+def curve_output(path: str) -> str:
+    """Check an output path's kind before any work is done."""
+    if Path(path).suffix.lower() not in (".json", ".step", ".stp"):
+        raise InputFileError(f"{path}: the output must be a .json or .step file")
+    return path
+
+
+def write_curve(curve: BSplineCurve, path: str, name: str) -> None:
+    """Write one curve as JSON (the core format) or as a named edge in a STEP file."""
+    if Path(path).suffix.lower() == ".json":
+        save_curve(curve, path)
+        return
+    from ..occ import to_occ_edge, write_step
+
+    write_step(path, [(name, to_occ_edge(curve))])
+
+
+class Progress:
+    """Progress on stderr when it is a terminal; silent when piped or redirected."""
+
+    def __init__(self, total: int, label: str) -> None:
+        self.total, self.label, self.done = total, label, 0
+        self.live = sys.stderr.isatty()
+
+    def step(self, what: str) -> None:
+        self.done += 1
+        if self.live:
+            sys.stderr.write(f"\r{self.label}: {self.done}/{self.total} {what[:50]:<50}")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.live:
+            sys.stderr.write("\r" + " " * (len(self.label) + 60) + "\r")
+            sys.stderr.flush()

@@ -1,0 +1,62 @@
+"""``cadbertrand frame``: the Frenet apparatus at parameters of a curve."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..frenet import frenet
+from ..sources import dumps_records, load_curve
+from .common import CURVE_HELP, emit, format_frames, parameter, positive_int, resolve_parameters
+
+__all__ = ["add_frame_command"]
+
+
+def _cmd_frame(args: argparse.Namespace) -> int:
+    curve = load_curve(args.curve)
+    u = resolve_parameters(curve, args.at, args.samples)
+    frame = frenet(curve, u, method=args.method)
+    text = dumps_records(frame.records()) if args.json else format_frames(frame)
+    emit(text, args.output)
+    return 0
+
+
+FRAME_EXAMPLE = """\
+examples:
+  cadbertrand frame example:paper-3.10 --at 0 --at 0.5 --at end
+  cadbertrand frame part.step:1 --samples 11 --json -o frames.json
+"""
+
+
+def add_frame_command(sub: argparse._SubParsersAction) -> None:
+    """Register ``frame``."""
+    p = sub.add_parser(
+        "frame",
+        help="the Frenet apparatus of a curve",
+        description="Tangent, normal, binormal, curvature and torsion at parameters of a curve.",
+        epilog=FRAME_EXAMPLE,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("curve", metavar="CURVE", help=CURVE_HELP)
+    p.add_argument(
+        "--at",
+        action="append",
+        type=parameter,
+        metavar="T",
+        help="a parameter (a number, 'start' or 'end'); repeat for more",
+    )
+    p.add_argument(
+        "--samples",
+        type=positive_int,
+        metavar="N",
+        help="N evenly spaced parameters over the domain, ends included (default 5 "
+        "when no --at is given)",
+    )
+    p.add_argument(
+        "--method",
+        choices=["derivatives", "closed-form"],
+        default="derivatives",
+        help="vectorized derivatives (default) or the seed's closed forms (Thms 3.3-3.5)",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON records instead of a table")
+    p.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of printing")
+    p.set_defaults(func=_cmd_frame)

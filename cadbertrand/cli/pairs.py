@@ -1,0 +1,218 @@
+"""``cadbertrand pair``, ``mate`` and ``check``: Bertrand pairs on the command line."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from ..frenet import frenet
+from ..sources import dumps_json, load_curve
+from .common import (
+    CURVE_HELP,
+    curve_output,
+    fmt_vec,
+    parameter,
+    point,
+    positive_int,
+    resolve_parameters,
+    write_curve,
+)
+
+__all__ = ["add_pair_commands"]
+
+
+def _cmd_pair(args: argparse.Namespace) -> int:
+    from ..bertrand import pair_at
+
+    out = curve_output(args.output)
+    curve = load_curve(args.curve)
+    through = None
+    if args.through:
+        through = args.through[0] if len(args.through) == 1 else args.through
+    at = args.at[0] if len(args.at) == 1 else args.at
+    mate = pair_at(curve, at, theta=args.theta, k=args.k, offset=args.offset, through=through)
+    u = resolve_parameters(curve, args.at, None)
+    f1, f2 = frenet(curve, u), frenet(mate, u)
+    moved = curve.translated(f2.point[0] - f1.point[0])  # the default template (Thm 3.9)
+    changed = np.flatnonzero(np.any(mate.control_points != moved.control_points, axis=1))
+    write_curve(mate, out, "bertrand-pair")
+    for i, t in enumerate(u):
+        ang = float(
+            np.arctan2(
+                np.linalg.norm(np.cross(f1.normal[i], f2.normal[i])), f1.normal[i] @ f2.normal[i]
+            )
+        )
+        print(
+            f"t = {t:.12g}: second curve through {fmt_vec(f2.point[i])}, "
+            f"angle between the normals {ang:.3g} rad"
+        )
+    print(f"control points chosen (the rest are the first curve's, translated): {changed.tolist()}")
+    print(f"wrote {out}")
+    return 0
+
+
+def _cmd_mate(args: argparse.Namespace) -> int:
+    import warnings
+
+    from ..mate import bertrand_mate
+
+    out = curve_output(args.output)
+    curve = load_curve(args.curve)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # they are in the report
+        mate, report = bertrand_mate(curve, args.distance, args.tol)
+    write_curve(mate, out, "bertrand-mate")
+    if args.json:
+        print(dumps_json({**report.to_dict(), "output": out}))
+        return 0
+    c = report.classification
+    print(
+        f"curve: {c.kind.value}" + (f" (a = {c.a:.9g}, b = {c.b:.9g})" if c.a is not None else "")
+    )
+    print(
+        f"Bertrand pair at distance {report.distance:g}: "
+        f"{'yes' if report.is_bertrand_pair else 'no'}"
+    )
+    print(f"mate: degree {report.degree}, {report.n_control_points} control points")
+    print(
+        f"max deviation from alpha + {report.distance:g} N: {report.max_deviation:.3g} "
+        f"(tol {report.tol:g}, {report.check_samples} check points)"
+    )
+    print(f"max angle between the normals: {report.max_normal_angle:.3g} rad")
+    for note in report.warnings:
+        print(f"warning: {note}")
+    print(f"wrote {out}")
+    return 0
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from ..pair_check import check_pair
+
+    a, b = load_curve(args.a), load_curve(args.b)
+    res = check_pair(a, b, tol=args.tol, samples=args.samples, angle_tol=args.angle_tol)
+    if args.json:
+        print(dumps_json(res.to_dict()))
+    else:
+        print(f"Bertrand pair: {'yes' if res.is_pair else 'no'} ({res.samples} samples)")
+        print(f"  normal line of A misses B by at most {res.max_miss:.3g} (tol {res.tol:g})")
+        print(f"  max angle between the normals: {res.max_normal_angle:.3g} rad")
+        print(f"  distance along the normal: {res.distance_min:.9g} .. {res.distance_max:.9g}")
+        print(f"  angle between the tangents: {res.angle_min:.9g} .. {res.angle_max:.9g} rad")
+    return 0 if res.is_pair else 1
+
+
+PAIR_EXAMPLE = """\
+examples:
+  # the seed's Example 3.10, corrected: theta = 0, k = 1, through (4,0,3)
+  cadbertrand pair example:paper-3.10 --at start --k 1 --through 4,0,3 -o pair.json
+  cadbertrand pair part.step:0 --at 0.4 --theta 0.7 --offset 2 -o pair.step
+"""
+
+MATE_EXAMPLE = """\
+example:
+  cadbertrand mate example:helix --distance 1 -o mate.step
+"""
+
+CHECK_EXAMPLE = """\
+example:
+  cadbertrand mate example:helix --distance 1 -o mate.json
+  cadbertrand check example:helix mate.json     # exit 0: a Bertrand pair
+"""
+
+
+def add_pair_commands(sub: argparse._SubParsersAction) -> None:
+    """Register ``pair``, ``mate`` and ``check``."""
+    raw = argparse.RawDescriptionHelpFormatter
+    p = sub.add_parser(
+        "pair",
+        help="a second curve forming a Bertrand pair at given parameters",
+        description="Choose control points of a second curve so the two share their principal "
+        "normal at the given parameters (seed Thms 3.6-3.9, erratum E4 mended).",
+        epilog=PAIR_EXAMPLE,
+        formatter_class=raw,
+    )
+    p.add_argument("curve", metavar="CURVE", help=CURVE_HELP)
+    p.add_argument(
+        "--at",
+        action="append",
+        type=parameter,
+        metavar="T",
+        required=True,
+        help="contact parameter: start, end or a number; repeat for more (one per span)",
+    )
+    p.add_argument(
+        "--theta",
+        type=float,
+        default=0.0,
+        metavar="RAD",
+        help="turn of the second tangent in the rectifying plane (default 0)",
+    )
+    p.add_argument("--k", type=float, default=0.0, help="the free coefficient k (default 0)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument(
+        "--offset",
+        type=float,
+        default=0.0,
+        metavar="D",
+        help="the second curve passes through alpha(t) + D N(t) (default 0)",
+    )
+    where.add_argument(
+        "--through",
+        type=point,
+        action="append",
+        metavar="X,Y,Z",
+        help="the point the second curve passes through (one per --at)",
+    )
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.json or OUT.step")
+    p.set_defaults(func=_cmd_pair)
+
+    p = sub.add_parser(
+        "mate",
+        help="the whole-curve Bertrand mate alpha + D N, with a report",
+        description="Fit the mate alpha(t) + D N(t) within a tolerance, measure it, and say "
+        "whether the curve is planar, a circular helix, a Bertrand curve or none.",
+        epilog=MATE_EXAMPLE,
+        formatter_class=raw,
+    )
+    p.add_argument("curve", metavar="CURVE", help=CURVE_HELP)
+    p.add_argument(
+        "--distance",
+        type=float,
+        required=True,
+        metavar="D",
+        help="signed distance along the principal normal",
+    )
+    p.add_argument("--tol", type=float, default=1e-6, help="fitting tolerance (default 1e-6)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.json or OUT.step")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.set_defaults(func=_cmd_mate)
+
+    p = sub.add_parser(
+        "check",
+        help="decide whether two curves form a Bertrand pair",
+        description="Sample A, find where each normal line meets B, and measure how parallel "
+        "the normals are and how constant the distance and the tangent angle stay. "
+        "Exit 0 for a pair, 1 for not.",
+        epilog=CHECK_EXAMPLE,
+        formatter_class=raw,
+    )
+    p.add_argument("a", metavar="A", help=CURVE_HELP)
+    p.add_argument("b", metavar="B", help="the second curve, as A")
+    p.add_argument(
+        "--samples",
+        type=positive_int,
+        default=101,
+        metavar="N",
+        help="parameters of A to examine (default 101)",
+    )
+    p.add_argument("--tol", type=float, default=1e-6, help="distance tolerance (default 1e-6)")
+    p.add_argument(
+        "--angle-tol",
+        type=float,
+        default=1e-4,
+        metavar="RAD",
+        help="angle tolerance (default 1e-4)",
+    )
+    p.add_argument("--json", action="store_true", help="print the numbers as JSON")
+    p.set_defaults(func=_cmd_check)
