@@ -104,28 +104,33 @@ def derivative_control_points(
 
 
 def _basis_rows(
-    knots: NDArray[np.float64], degree: int, u: NDArray[np.float64], span: int, low: int
+    knots: NDArray[np.float64],
+    degree: int,
+    u: NDArray[np.float64],
+    span: NDArray[np.intp],
+    low: int,
 ) -> list[NDArray[np.float64]]:
-    """Non-zero basis functions of degrees ``low..degree`` at ``u`` on one span ``r``.
+    """Non-zero basis functions of degrees ``low..degree`` at ``u`` ((m,) float).
 
-    Entry ``j - low`` is ``(j + 1, m)``: ``N_{r-j+s, j}(u)`` for ``s = 0..j``, the
-    triangle of the Cox-de Boor recursion (seed eq. 2.1), vectorized over the
-    points. Denominators are knot differences that contain the span, so they are
-    positive on a non-empty span.
+    ``span`` is one span index ``r`` for all points ((1,) int) or one per point
+    ((m,) int). Entry ``j - low`` is ``(j + 1, m)``: ``N_{r-j+s, j}(u)`` for
+    ``s = 0..j``, the triangle of the Cox-de Boor recursion (seed eq. 2.1),
+    vectorized over the points. Denominators are knot differences that contain the
+    span, so they are positive on a non-empty span.
     """
     p = degree
-    idx = np.arange(1, p + 1)
-    left = u[None, :] - knots[span + 1 - idx][:, None]  # left[j-1] = u - t_{r+1-j}
-    right = knots[span + idx][:, None] - u[None, :]  # right[j-1] = t_{r+j} - u
+    r = span[None, :]
+    idx = np.arange(1, p + 1)[:, None]
+    left = u[None, :] - knots[r + 1 - idx]  # left[j-1] = u - t_{r+1-j}
+    right = knots[r + idx] - u[None, :]  # right[j-1] = t_{r+j} - u
     row = np.ones((1, u.size))
     rows = [row] if low == 0 else []
     for j in range(1, p + 1):
         rr = right[:j]
         ll = left[j - 1 :: -1] if j > 1 else left[:1]
         # rr[s] + ll[s] = t_{r+1+s} - t_{r+1-j+s}: a constant of the span
-        s = np.arange(j)
-        inv = 1.0 / (knots[span + 1 + s] - knots[span + 1 - j + s])
-        temp = row * inv[:, None]
+        s = np.arange(j)[:, None]
+        temp = row / (knots[r + 1 + s] - knots[r + 1 - j + s])
         new = np.empty((j + 1, u.size))
         np.multiply(rr[:1], temp[:1], out=new[:1])
         np.multiply(ll[-1:], temp[-1:], out=new[j:])
@@ -137,33 +142,51 @@ def _basis_rows(
     return rows
 
 
+#: Below this many parameters per span on average, evaluation gathers control
+#: points per parameter instead of looping over spans (which costs Python time
+#: per span).
+_GROUP_MIN = 128
+
+
 def _homogeneous_derivatives(
     curve: BSplineCurve, u: NDArray[np.float64], order: int
 ) -> NDArray[np.float64]:
     """``(order + 1, dim, m)``: derivatives of the (homogeneous) polynomial curve.
 
-    Parameters are grouped by span; on a span the control points are fixed, so each
-    derivative is one small matrix product of the derivative control points
-    ``b^(k)_{r-d} .. b^(k)_{r-k}`` with the basis (A3.2 of Piegl & Tiller). The
-    product's summation order may depend on the block size, so a scalar and an
-    array query agree to a few ulps, not always bit for bit.
+    The ``k``-th derivative is the basis of degree ``d - k`` times the derivative
+    control points ``b^(k)_{r-d} .. b^(k)_{r-k}`` (A3.2 of Piegl & Tiller). Many
+    parameters per span: grouped by span, where the control points are fixed and
+    each derivative is one small matrix product. Few: one vectorized pass with the
+    control points gathered per parameter. Products may sum in another order for
+    other block sizes, so a scalar and an array query agree to a few ulps, not
+    always bit for bit.
     """
     d = curve.degree
     top = min(order, d)
     dcp = _cached_dcp(curve, order)
     span = find_spans(curve, u)
     dim = curve.homogeneous.shape[1]
+    out = np.zeros((order + 1, dim, u.size))
+    if u.size < _GROUP_MIN * np.unique(span).size:
+        for c0 in range(0, u.size, _BLOCK):
+            sl = slice(c0, c0 + _BLOCK)
+            rows = _basis_rows(curve.knots, d, u[sl], span[sl], d - top)
+            first = span[sl] - d
+            for k in range(top + 1):
+                basis, acc = rows[top - k], out[k, :, sl]
+                for j in range(d - k + 1):
+                    acc += dcp[k][first + j].T * basis[j]
+        return out
     perm = None
     if u.size > 1 and np.any(span[1:] < span[:-1]):
         perm = np.argsort(span, kind="stable")
         u, span = u[perm], span[perm]
-    out = np.zeros((order + 1, dim, u.size))
     cuts = np.r_[0, np.flatnonzero(np.diff(span)) + 1, u.size]
     for lo, hi in pairwise(cuts.tolist()):
         r = int(span[lo])
         for c0 in range(lo, hi, _BLOCK):
             c1 = min(c0 + _BLOCK, hi)
-            rows = _basis_rows(curve.knots, d, u[c0:c1], r, d - top)
+            rows = _basis_rows(curve.knots, d, u[c0:c1], span[lo : lo + 1], d - top)
             for k in range(top + 1):
                 np.matmul(dcp[k][r - d : r - k + 1].T, rows[top - k], out=out[k, :, c0:c1])
     if perm is not None:

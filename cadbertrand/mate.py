@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import enum
 import warnings
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -70,14 +69,21 @@ class Classification:
     residual: float
 
 
+def span_samples(breakpoints: NDArray[np.float64], per_span: int) -> NDArray[np.float64]:
+    """The breakpoints and ``per_span`` evenly placed points inside each span between them.
+
+    The inner points sit at ``(i + 1/2) / per_span`` of a span, away from the Gauss
+    nodes the mate is fitted at.
+    """
+    frac = (np.arange(per_span) + 0.5) / per_span
+    inner = (breakpoints[:-1, None] + np.outer(np.diff(breakpoints), frac)).ravel()
+    return np.unique(np.r_[breakpoints, inner])
+
+
 def check_samples(curve: BSplineCurve, per_span: int) -> NDArray[np.float64]:
     """Dense parameters: ends, knots and ``per_span`` points in each non-empty span."""
     a, b = curve.domain
-    k = np.unique(curve.knots[(curve.knots >= a) & (curve.knots <= b)])
-    # offsets that avoid the Gauss nodes used for fitting
-    frac = (np.arange(per_span) + 0.5) / per_span
-    inner = (k[:-1, None] + np.outer(np.diff(k), frac)).ravel()
-    return np.unique(np.r_[k, inner])
+    return span_samples(np.unique(curve.knots[(curve.knots >= a) & (curve.knots <= b)]), per_span)
 
 
 def classify(curve: BSplineCurve, rtol: float = SHAPE_RTOL, samples: int = 64) -> Classification:
@@ -199,11 +205,11 @@ def _require_normal(curve: BSplineCurve, t: NDArray[np.float64]) -> None:
 def _mate_knots(curve: BSplineCurve, degree: int) -> NDArray[np.float64]:
     """Clamped knots for the mate: the curve's breakpoints, each with the multiplicity
     that lets the mate be as smooth as ``alpha + lambda N`` is there (two orders less
-    than the curve)."""
+    than the curve), and at least a simple knot."""
     a, b = curve.domain
     k = curve.knots
     values, counts = np.unique(k[(k > a) & (k < b)], return_counts=True)
-    mults = np.minimum(degree, degree - curve.degree + counts + 2)
+    mults = np.clip(degree - curve.degree + counts + 2, 1, degree)
     inner = np.repeat(values, mults)
     return np.r_[np.full(degree + 1, a), inner, np.full(degree + 1, b)]
 
@@ -222,38 +228,94 @@ def _gauss_samples(knots: NDArray[np.float64], count: int) -> NDArray[np.float64
     return np.r_[br[0], (mid[:, None] + np.outer(half, g)).ravel(), br[-1]]
 
 
+def _line_angles(n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Angles (rad) between the lines of unit vectors ``n1``, ``n2`` ((m, 3) float)."""
+    dots = np.abs(np.einsum("ij,ij->i", n1, n2))
+    return np.arctan2(np.linalg.norm(np.cross(n1, n2), axis=1), dots)
+
+
+class _Target:
+    """``alpha + lambda N`` and ``N`` at a growing set of check parameters (sorted)."""
+
+    def __init__(self, curve: BSplineCurve, distance: float, t: NDArray[np.float64]) -> None:
+        self.curve, self.distance = curve, distance
+        self.t = np.empty(0)
+        self.points = np.empty((0, 3))
+        self.normals = np.empty((0, 3))
+        self.extend(t)
+
+    def __call__(self, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        f = frenet(self.curve, t)
+        return f.point + self.distance * f.normal, f.normal
+
+    def extend(self, t: NDArray[np.float64]) -> None:
+        fresh = np.setdiff1d(t, self.t)
+        if not fresh.size:
+            return
+        points, normals = self(fresh)
+        order = np.argsort(np.r_[self.t, fresh])
+        self.t = np.r_[self.t, fresh][order]
+        self.points = np.r_[self.points, points][order]
+        self.normals = np.r_[self.normals, normals][order]
+
+
+class _Fit(NamedTuple):
+    curve: BSplineCurve
+    deviation: float
+    angle: float
+    target_t: NDArray[np.float64]
+
+
 def _fit_adaptive(
-    offset: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    target: _Target,
     knots: NDArray[np.float64],
     p: int,
     tol: float,
-    check_t: NDArray[np.float64],
-    exact_check: NDArray[np.float64],
+    angle_tol: float | None,
     max_refinements: int,
-) -> tuple[BSplineCurve, float, NDArray[np.float64], NDArray[np.float64]]:
+    budget: int,
+) -> _Fit:
     """Least-squares fits on ``knots``, halving every span where a check point misses
-    ``tol``, until none does. Returns the fit, its error and the check sampling used
-    (kept denser than the knots)."""
+    ``tol`` (or, with ``angle_tol``, where the mate's normal strays from the curve's
+    by more), until none does, or the fit would need more than ``budget`` control
+    points (another candidate already does better). The check sampling grows with
+    the knots so that it stays denser than they are."""
     for _ in range(max_refinements + 1):
+        if knots.size - p - 1 > budget:
+            return _Fit(
+                BSplineCurve(p, knots, np.zeros((knots.size - p - 1, 3))), np.inf, np.inf, target.t
+            )
         fit_t = _gauss_samples(knots, p + 2)
-        mate = _fit(fit_t, offset(fit_t), knots, p)
-        err = np.linalg.norm(evaluate(mate, check_t) - exact_check, axis=1)
-        worst = float(err.max())
-        if worst <= tol:
+        mate = _fit(fit_t, target(fit_t)[0], knots, p)
+        err = np.linalg.norm(evaluate(mate, target.t) - target.points, axis=1)
+        bad = err > tol
+        angle = 0.0
+        if angle_tol is not None:
+            f = frenet(mate, target.t)
+            angles = np.where(f.valid, _line_angles(f.normal, target.normals), np.pi / 2)
+            angle = float(angles.max())
+            bad |= angles > angle_tol
+        if not bad.any():
             break
         br = np.unique(knots)
         hot = np.unique(
-            np.clip(np.searchsorted(br, check_t[err > tol], side="right") - 1, 0, br.size - 2)
+            np.clip(np.searchsorted(br, target.t[bad], side="right") - 1, 0, br.size - 2)
         )
         knots = np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2])
-        extra = check_samples(BSplineCurve(p, knots, np.zeros((knots.size - p - 1, 3))), 8)
-        fresh = np.setdiff1d(extra, check_t)
-        if fresh.size:
-            check_t = np.r_[check_t, fresh]
-            exact_check = np.r_[exact_check, offset(fresh)]
-            order = np.argsort(check_t)
-            check_t, exact_check = check_t[order], exact_check[order]
-    return mate, worst, check_t, exact_check
+        target.extend(span_samples(np.unique(knots), 8))
+    return _Fit(mate, float(err.max()), angle, target.t)
+
+
+def _number(name: str, value: object, positive: bool = False) -> float:
+    """``value`` as a finite float (and > 0 if ``positive``), else a ParameterError."""
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not np.isfinite(x) or (positive and x <= 0):
+        kind = "a positive number" if positive else "a finite number"
+        raise ParameterError(f"{name} must be {kind}, got {value!r}")
+    return x
 
 
 def bertrand_mate(
@@ -261,6 +323,7 @@ def bertrand_mate(
     distance: float,
     tol: float = 1e-6,
     *,
+    angle_tol: float | None = None,
     max_refinements: int = 12,
     check_per_span: int = 40,
 ) -> MateResult:
@@ -276,6 +339,14 @@ def bertrand_mate(
         Largest allowed deviation ``|mate(t) - (alpha(t) + lambda N(t))|`` at the same
         parameter ``t``; the mate keeps the parameter correspondence, so a ruled
         surface between the two by parameter has the common normals as rulings.
+    angle_tol : float, optional
+        For a true Bertrand pair, the largest allowed angle (rad) between the mate's
+        principal normal and the curve's at corresponding points: a fit within
+        ``tol`` in position can still bend its normals, so these are refined too.
+        Default ``100 * tol`` (numerically): a mate fitted to ``tol = 1e-6`` has its
+        normals within 1e-4 rad, what :func:`cadbertrand.check_pair` asks by default.
+        An offset that is no Bertrand mate has other normals; there only ``tol``
+        applies.
 
     Returns
     -------
@@ -291,40 +362,13 @@ def bertrand_mate(
     ParameterError
         For a non-finite distance or a non-positive tolerance.
     """
-    if not np.isfinite(distance):
-        raise ParameterError(f"distance must be a finite number, got {distance!r}")
-    if not (np.isfinite(tol) and tol > 0):
-        raise ParameterError(f"tol must be a positive number, got {tol!r}")
+    distance = _number("distance", distance)
+    tol = _number("tol", tol, positive=True)
+    angle_tol = _number("angle_tol", 100.0 * tol if angle_tol is None else angle_tol, positive=True)
     if curve.degree < 2:
         raise DegenerateGeometryError("a degree-1 curve has no principal normal")
     check_t = check_samples(curve, check_per_span)
     _require_normal(curve, check_t)
-
-    def offset(t: NDArray[np.float64]) -> NDArray[np.float64]:
-        f = frenet(curve, t)
-        return f.point + distance * f.normal
-
-    exact_check = offset(check_t)
-    a, b = curve.domain
-    best: tuple[int, float, BSplineCurve, NDArray[np.float64], NDArray[np.float64]] | None = None
-    # Candidates: degrees 3..8 and the curve's own, each started from the curve's
-    # breakpoints (with the multiplicities the offset's continuity needs) and from a
-    # single span; the one with the fewest control points within tol wins.
-    for p in sorted({*range(3, 9), max(curve.degree, 3)}):
-        for knots in (_mate_knots(curve, p), np.r_[np.full(p + 1, a), np.full(p + 1, b)]):
-            fit = _fit_adaptive(offset, knots, p, tol, check_t, exact_check, max_refinements)
-            mate, worst, ct, ex = fit
-            key = (mate.n_control_points if worst <= tol else 10**9, worst)
-            if best is None or key < best[:2]:
-                best = (*key, mate, ct, ex)
-    assert best is not None
-    _, _, mate, check_t, exact_check = best
-
-    err = np.linalg.norm(evaluate(mate, check_t) - exact_check, axis=1)
-    f1, f2 = frenet(curve, check_t), frenet(mate, check_t)
-    dots = np.abs(np.einsum("ij,ij->i", f1.normal, f2.normal))
-    crosses = np.linalg.norm(np.cross(f1.normal, f2.normal), axis=1)
-    angles = np.arctan2(crosses, dots)
     cls = classify(curve)
     notes: list[str] = []
     if cls.kind in (CurveKind.PLANAR, CurveKind.CIRCULAR_HELIX):
@@ -343,8 +387,37 @@ def bertrand_mate(
             f"{cls.residual:.3g}): the offset is not a Bertrand pair, its normals "
             "are not the curve's"
         )
+
+    # Candidates in degrees 3..8 and the curve's own: one span refined as needed,
+    # then the curve's breakpoints (with the multiplicities the offset's continuity
+    # needs there). Of those within the tolerances the one with the fewest control
+    # points wins, else the closest; a candidate stops refining once it needs more
+    # control points than the best so far.
+    a, b = curve.domain
+    target = _Target(curve, float(distance), check_t)
+    wanted_angle = angle_tol if is_pair else None
+    degrees = sorted({*range(3, 9), max(curve.degree, 3)})
+    starts = [(p, np.r_[np.full(p + 1, a), np.full(p + 1, b)]) for p in degrees]
+    starts += [(p, _mate_knots(curve, p)) for p in degrees]
+    best: tuple[tuple[int, float], _Fit] | None = None
+    for p, knots in starts:
+        budget = best[0][0] if best is not None and best[0][0] < 10**9 else 10**9
+        fit = _fit_adaptive(target, knots, p, tol, wanted_angle, max_refinements, budget)
+        ok = fit.deviation <= tol and (wanted_angle is None or fit.angle <= wanted_angle)
+        key = (fit.curve.n_control_points if ok else 10**9, fit.deviation)
+        if best is None or key < best[0]:
+            best = (key, fit)
+    mate = best[1].curve if best is not None else curve
+
+    # the report: measured afresh on the whole (densest) check sampling
+    err = np.linalg.norm(evaluate(mate, target.t) - target.points, axis=1)
+    f2 = frenet(mate, target.t)
+    angles = _line_angles(target.normals[f2.valid], f2.normal[f2.valid])
+    max_angle = float(angles.max()) if angles.size else float("nan")
     if float(err.max()) > tol:
         notes.append(f"tolerance {tol:g} not reached: max deviation {float(err.max()):.3g}")
+    if is_pair and not max_angle <= angle_tol:
+        notes.append(f"normals within {max_angle:.3g} rad, not {angle_tol:g}")
     if not f2.valid.all():
         notes.append("the mate has points without a principal normal (cusps or inflections)")
     for note in notes:
@@ -353,12 +426,12 @@ def bertrand_mate(
         distance=float(distance),
         tol=float(tol),
         max_deviation=float(err.max()),
-        max_normal_angle=float(np.nanmax(angles)) if f2.valid.any() else float("nan"),
+        max_normal_angle=max_angle,
         classification=cls,
         is_bertrand_pair=is_pair,
         degree=mate.degree,
         n_control_points=mate.n_control_points,
-        check_samples=int(check_t.size),
+        check_samples=int(target.t.size),
         warnings=tuple(notes),
     )
     return MateResult(mate, report)

@@ -50,35 +50,39 @@ class PairCheck:
         return {k: (float(v) if isinstance(v, float) else v) for k, v in self.__dict__.items()}
 
 
-def _meeting_parameter(
+def _meeting_parameters(
     b: BSplineCurve,
-    sb: NDArray[np.float64],
-    pb: NDArray[np.float64],
     origin: NDArray[np.float64],
     tangent: NDArray[np.float64],
     binormal: NDArray[np.float64],
-) -> float:
-    """Where ``b`` crosses the normal plane of ``a`` at ``origin`` closest to its normal line.
+) -> NDArray[np.float64]:
+    """For each row of ``origin``/``tangent``/``binormal`` ((m, 3) float), the parameter of
+    ``b`` where it crosses that normal plane nearest the normal line ((m,) float).
 
-    The crossings are bracketed on the samples ``sb`` (points ``pb``) and solved with
-    Brent's method; of several, the one nearest the normal line wins. Without a
-    crossing, the sample nearest the line is returned.
+    Crossings are bracketed on a dense sampling of ``b``; of several, the bracket
+    nearest the line is kept, and all brackets are refined together by bisection
+    (60 halvings: below the parameter's rounding). Without a crossing, the sample
+    nearest the line is returned.
     """
-    from scipy.optimize import brentq
-
-    h = (pb - origin) @ tangent
-    off = np.abs((pb - origin) @ binormal)
-    roots = [float(s) for s in sb[h == 0]]
-    for j in np.flatnonzero(h[:-1] * h[1:] < 0):
-
-        def plane(s: float) -> float:
-            return float((evaluate(b, s) - origin) @ tangent)
-
-        roots.append(brentq(plane, sb[j], sb[j + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps))
-    if not roots:
-        return float(sb[int(np.argmin(np.hypot(h, off)))])
-    pts = evaluate(b, np.asarray(roots))
-    return roots[int(np.argmin(np.abs((pts - origin) @ binormal)))]
+    sb = check_samples(b, 32)
+    rel = evaluate(b, sb)[None, :, :] - origin[:, None, :]  # (m, M, 3)
+    h = np.einsum("ijk,ik->ij", rel, tangent)
+    off = np.abs(np.einsum("ijk,ik->ij", rel, binormal))
+    change = h[:, :-1] * h[:, 1:] <= 0
+    near = np.minimum(off[:, :-1], off[:, 1:])
+    j = np.argmin(np.where(change, near, np.inf), axis=1)
+    found = change[np.arange(j.size), j]
+    lo, hi = sb[j], sb[j + 1]
+    h_lo = h[np.arange(j.size), j]
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        h_mid = np.einsum("ij,ij->i", evaluate(b, mid) - origin, tangent)
+        left = np.sign(h_mid) == np.sign(h_lo)
+        lo = np.where(left, mid, lo)
+        h_lo = np.where(left, h_mid, h_lo)
+        hi = np.where(left, hi, mid)
+    fallback = sb[np.argmin(np.hypot(h, off), axis=1)]
+    return np.where(found, 0.5 * (lo + hi), fallback)
 
 
 def check_pair(
@@ -92,7 +96,7 @@ def check_pair(
 
     For ``samples`` parameters of ``a`` (those with a defined normal), the point
     where ``a``'s normal line meets ``b`` is found: where ``b`` crosses ``a``'s normal
-    plane (bracketed on a dense sampling of ``b``, then Brent's method), the crossing
+    plane (bracketed on a dense sampling of ``b``, then bisection), the crossing
     nearest the normal line. A pair needs, everywhere: the line meets ``b``
     (miss <= ``tol``), the normals there are parallel (<= ``angle_tol`` rad), the
     distance along the normal is constant (range <= ``tol``) and so is the angle
@@ -111,10 +115,12 @@ def check_pair(
     keep = np.flatnonzero(fa.valid)
     if not keep.size:
         raise DegenerateGeometryError("the first curve has no principal normal anywhere")
-    sb = check_samples(b, 32)
-    pb = evaluate(b, sb)
-    s = np.array(
-        [_meeting_parameter(b, sb, pb, fa.point[i], fa.tangent[i], fa.binormal[i]) for i in keep]
+    # in blocks of samples: the bracketing holds (block, samples of b, 3) numbers
+    s = np.concatenate(
+        [
+            _meeting_parameters(b, fa.point[blk], fa.tangent[blk], fa.binormal[blk])
+            for blk in np.array_split(keep, max(1, keep.size // 256))
+        ]
     )
     fb = frenet(b, s)
     rel = fb.point - fa.point[keep]

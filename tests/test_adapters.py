@@ -178,3 +178,15 @@ def test_step_file_edges_by_index(tmp_path):
     assert second.degree == from_occ(e1).degree
     with pytest.raises(Exception, match="out of range"):
         load_curve(f"{path}:5")
+
+
+def test_ellipse_is_converted_exactly():
+    import build123d as bd
+
+    curve = from_occ(bd.Edge.make_ellipse(3.0, 1.5))
+    assert curve.is_rational
+    p = evaluate(curve, np.linspace(*curve.domain, 101))
+    assert np.allclose((p[:, 0] / 3.0) ** 2 + (p[:, 1] / 1.5) ** 2, 1.0, rtol=0, atol=1e-12)
+    # curvature at the end of the major axis: a / b^2
+    f = frenet(curve, np.linspace(*curve.domain, 4001))
+    assert abs(f.curvature.max() - 3.0 / 1.5**2) <= 1e-6

@@ -105,3 +105,34 @@ def test_rigid_motion_and_mirror(curve):
         assert np.allclose(g.curvature[ok], f.curvature[ok], rtol=1e-8)
         tol = 1e-7 * (f.curvature[ok] + np.abs(f.torsion[ok]))
         assert np.all(np.abs(g.torsion[ok] - sign * f.torsion[ok]) <= tol)
+
+
+@pytest.mark.parametrize("reparam", ["uniform", "accelerating"])
+def test_frame_assembly_on_an_analytic_helix(reparam):
+    """The exact circular helix h(phi) = (r cos phi, r sin phi, c phi) at phi(t) with
+    non-unit (and non-constant) speed: derivatives by the chain rule, the frame by
+    cadbertrand's assembly, against kappa = r/(r^2+c^2), tau = c/(r^2+c^2),
+    N = -(cos phi, sin phi, 0), B = (c sin phi, -c cos phi, r)/sqrt(r^2+c^2)."""
+    from cadbertrand.frenet import frame_from_components
+
+    r, c = 2.0, 0.7
+    t = np.linspace(-1.0, 2.0, 61)
+    if reparam == "uniform":
+        phi, p1, p2, p3 = 3 * t, np.full_like(t, 3.0), np.zeros_like(t), np.zeros_like(t)
+    else:  # phi' = 1 + 0.8 t + 0.3 t^2 > 0
+        phi = t + 0.4 * t**2 + 0.1 * t**3
+        p1, p2, p3 = 1 + 0.8 * t + 0.3 * t**2, 0.8 + 0.6 * t, np.full_like(t, 0.6)
+    cs, sn, zero = np.cos(phi), np.sin(phi), np.zeros_like(t)
+    h0 = np.stack([r * cs, r * sn, c * phi])
+    h1 = np.stack([-r * sn, r * cs, np.full_like(t, c)])
+    h2 = np.stack([-r * cs, -r * sn, zero])
+    h3 = np.stack([r * sn, -r * cs, zero])
+    d = np.stack([h0, h1 * p1, h2 * p1**2 + h1 * p2, h3 * p1**3 + 3 * h2 * p1 * p2 + h1 * p3])
+    f = frame_from_components(t, d, scale=10.0, domain_length=3.0)
+    assert np.all(f.valid)
+    assert np.allclose(f.curvature, r / (r * r + c * c), rtol=1e-13, atol=0)
+    assert np.allclose(f.torsion, c / (r * r + c * c), rtol=1e-13, atol=0)
+    assert np.allclose(f.normal, np.c_[-cs, -sn, zero], rtol=0, atol=1e-14)
+    b = np.c_[c * sn, -c * cs, np.full_like(t, r)] / np.hypot(r, c)
+    assert np.allclose(f.binormal, b, rtol=0, atol=1e-14)
+    assert np.allclose(f.speed, p1 * np.hypot(r, c), rtol=1e-14)

@@ -13,6 +13,8 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from cadbertrand import (
     BSplineCurve,
@@ -27,6 +29,8 @@ from cadbertrand import (
     load_curve,
     to_occ,
 )
+
+from .conftest import curves
 
 TOL = 1e-6
 
@@ -171,3 +175,65 @@ def test_check_pair(helix_mate):
     assert check_pair(PLANAR, planar_mate).is_pair
     # a translated copy (Thm 3.9) shares normals but is no whole-curve Bertrand pair
     assert not check_pair(PLANAR, PLANAR.translated([0, 1, 0])).is_pair
+
+
+def bertrand_curve(a=0.5, b=0.8):
+    """A Bertrand curve that is no helix: kappa(s) = 1 + 0.3 sin(s) and
+    tau = (1 - a kappa) / b, integrated from the Frenet equations (scipy's DOP853 at
+    1e-13) on [-1, 7], interpolated by a degree-9 B-spline in arc length and cut to
+    [0, 6] (away from the interpolant's end effects, its curvature and torsion are
+    within 1e-8 of the prescribed ones)."""
+    from scipy.integrate import solve_ivp
+    from scipy.interpolate import make_interp_spline
+
+    from cadbertrand.bspline import left_piece, right_piece
+
+    def kappa(s):
+        return 1 + 0.3 * np.sin(s)
+
+    def rhs(s, y):
+        t, n, bn = y[3:6], y[6:9], y[9:12]
+        k, tau = kappa(s), (1 - a * kappa(s)) / b
+        return np.r_[t, k * n, -k * t + tau * bn, -tau * n]
+
+    s = np.linspace(-1, 7, 121)
+    y0 = np.r_[0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1.0]
+    sol = solve_ivp(rhs, (-1, 7), y0, t_eval=s, rtol=1e-13, atol=1e-13, method="DOP853")
+    spl = make_interp_spline(s, sol.y[:3].T, k=9)
+    return right_piece(left_piece(BSplineCurve(9, spl.t, spl.c), 6.0), 0.0)
+
+
+def test_a_bertrand_curve_that_is_no_helix():
+    curve = bertrand_curve()
+    cls = classify(curve)
+    assert cls.kind is CurveKind.BERTRAND
+    assert abs(cls.a - 0.5) <= 1e-6 and abs(cls.b - 0.8) <= 1e-6
+    f = frenet(curve, np.linspace(0, 6, 301))  # the construction's own check
+    assert np.abs(f.curvature - (1 + 0.3 * np.sin(f.t))).max() <= 1e-7
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the true mate raises no warning
+        mate, report = bertrand_mate(curve, cls.a, TOL)
+    assert report.is_bertrand_pair and report.max_normal_angle <= 100 * TOL
+    assert _own_deviation(curve, mate, cls.a) <= TOL
+    assert check_pair(curve, mate).is_pair
+    with pytest.warns(UserWarning, match="at distance a = 0.5"):
+        other, report = bertrand_mate(curve, 0.2, TOL)
+    assert not report.is_bertrand_pair
+    assert not check_pair(curve, other).is_pair
+
+
+@settings(max_examples=15)
+@given(curves(min_degree=2, max_degree=7, rational=None, clamped=None), st.floats(-0.5, 0.5))
+def test_mates_of_random_curves_are_within_tol_or_refused(curve, frac):
+    distance = frac * curve.scale
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            mate, report = bertrand_mate(curve, distance, 1e-5 * curve.scale)
+    except DegenerateGeometryError as exc:
+        assert "curvature vanishes" in str(exc)
+        return
+    assert mate.domain == curve.domain
+    if "not reached" not in " ".join(report.warnings):
+        assert report.max_deviation <= report.tol
+        assert _own_deviation(curve, mate, distance) <= report.tol
