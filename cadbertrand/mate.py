@@ -18,7 +18,6 @@ from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import make_lsq_spline
 
 from .bspline import evaluate
 from .curve import BSplineCurve
@@ -217,6 +216,8 @@ def _mate_knots(curve: BSplineCurve, degree: int) -> NDArray[np.float64]:
 def _fit(
     target_t: NDArray[np.float64], target: NDArray[np.float64], knots: NDArray[np.float64], p: int
 ) -> BSplineCurve:
+    from scipy.interpolate import make_lsq_spline  # 0.5 s to import: only when fitting
+
     spl = make_lsq_spline(target_t, target, knots, p)
     return BSplineCurve(p, knots, spl.c)
 
