@@ -201,6 +201,26 @@ def _require_normal(curve: BSplineCurve, t: NDArray[np.float64]) -> None:
         )
 
 
+def _require_continuous_normal(curve: BSplineCurve, angle_tol: float) -> None:
+    """Refuse curves whose normal jumps at a knot (where the curve is only C1 or C0
+    and not G2 either): there ``alpha + lambda N`` itself jumps."""
+    from .bspline import left_piece
+
+    a, b = curve.domain
+    k = curve.knots
+    values, counts = np.unique(k[(k > a) & (k < b)], return_counts=True)
+    for t in values[counts >= curve.degree - 1]:
+        right = frenet(curve, float(t))
+        left = frenet(left_piece(curve, float(t)), float(t))
+        jump = float(_line_angles(right.normal[None], left.normal[None])[0])
+        if not right.valid or not left.valid or jump > angle_tol:
+            raise DegenerateGeometryError(
+                f"the principal normal jumps by {jump:.3g} rad at the knot t = {float(t)!r} "
+                "(the curve is not G2 there), so alpha + lambda N jumps too; split the curve "
+                "at that knot"
+            )
+
+
 def _mate_knots(curve: BSplineCurve, degree: int) -> NDArray[np.float64]:
     """Clamped knots for the mate: the curve's breakpoints, each with the multiplicity
     that lets the mate be as smooth as ``alpha + lambda N`` is there (two orders less
@@ -264,7 +284,6 @@ class _Fit(NamedTuple):
     curve: BSplineCurve
     deviation: float
     angle: float
-    target_t: NDArray[np.float64]
 
 
 def _fit_adaptive(
@@ -275,17 +294,15 @@ def _fit_adaptive(
     angle_tol: float | None,
     max_refinements: int,
     budget: int,
-) -> _Fit:
+) -> _Fit | None:
     """Least-squares fits on ``knots``, halving every span where a check point misses
     ``tol`` (or, with ``angle_tol``, where the mate's normal strays from the curve's
-    by more), until none does, or the fit would need more than ``budget`` control
-    points (another candidate already does better). The check sampling grows with
-    the knots so that it stays denser than they are."""
+    by more), until none does. None once the fit would need more than ``budget``
+    control points (another candidate already does better). The check sampling
+    grows with the knots so that it stays denser than they are."""
     for _ in range(max_refinements + 1):
         if knots.size - p - 1 > budget:
-            return _Fit(
-                BSplineCurve(p, knots, np.zeros((knots.size - p - 1, 3))), np.inf, np.inf, target.t
-            )
+            return None
         fit_t = _gauss_samples(knots, p + 2)
         mate = _fit(fit_t, target(fit_t)[0], knots, p)
         err = np.linalg.norm(evaluate(mate, target.t) - target.points, axis=1)
@@ -304,7 +321,7 @@ def _fit_adaptive(
         )
         knots = np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2])
         target.extend(span_samples(np.unique(knots), 8))
-    return _Fit(mate, float(err.max()), angle, target.t)
+    return _Fit(mate, float(err.max()), angle)
 
 
 def _number(name: str, value: object, positive: bool = False) -> float:
@@ -359,7 +376,8 @@ def bertrand_mate(
     Raises
     ------
     DegenerateGeometryError
-        Where the curvature vanishes inside the curve (the interval is named).
+        Where the curvature vanishes inside the curve (the interval is named), or
+        where the normal jumps at a knot (the knot is named).
     ParameterError
         For a non-finite distance or a non-positive tolerance.
     """
@@ -370,6 +388,7 @@ def bertrand_mate(
         raise DegenerateGeometryError("a degree-1 curve has no principal normal")
     check_t = check_samples(curve, check_per_span)
     _require_normal(curve, check_t)
+    _require_continuous_normal(curve, angle_tol)
     cls = classify(curve)
     notes: list[str] = []
     if cls.kind in (CurveKind.PLANAR, CurveKind.CIRCULAR_HELIX):
@@ -404,6 +423,8 @@ def bertrand_mate(
     for p, knots in starts:
         budget = best[0][0] if best is not None and best[0][0] < 10**9 else 10**9
         fit = _fit_adaptive(target, knots, p, tol, wanted_angle, max_refinements, budget)
+        if fit is None:
+            continue
         ok = fit.deviation <= tol and (wanted_angle is None or fit.angle <= wanted_angle)
         key = (fit.curve.n_control_points if ok else 10**9, fit.deviation)
         if best is None or key < best[0]:

@@ -121,6 +121,17 @@ def test_classify_kinds():
     assert classify(twisted_cubic()).kind is CurveKind.NOT_BERTRAND
 
 
+def test_a_normal_that_jumps_at_a_knot_is_refused():
+    # C1 at t = 0.5 (a double knot in degree 3) and not G2: the second derivative turns
+    kinked = BSplineCurve(
+        3,
+        [0, 0, 0, 0, 0.5, 0.5, 1, 1, 1, 1],
+        [[0, 0, 0], [1, 1, 0], [2, 1, 0], [3, 1, 0.2], [4, 2, 2], [5, 0, 3]],
+    )
+    with pytest.raises(DegenerateGeometryError, match=r"normal jumps .* knot t = 0\.5"):
+        bertrand_mate(kinked, 0.1)
+
+
 def test_inflection_is_refused_with_its_interval():
     s_curve = BSplineCurve(
         3, [0, 0, 0, 0, 1, 1, 1, 1], [[0, 0, 0], [1, 1, 0], [2, -1, 0], [3, 0, 0]]
@@ -231,7 +242,7 @@ def test_mates_of_random_curves_are_within_tol_or_refused(curve, frac):
             warnings.simplefilter("ignore", UserWarning)
             mate, report = bertrand_mate(curve, distance, 1e-5 * curve.scale)
     except DegenerateGeometryError as exc:
-        assert "curvature vanishes" in str(exc)
+        assert "curvature vanishes" in str(exc) or "normal jumps" in str(exc)
         return
     assert mate.domain == curve.domain
     if "not reached" not in " ".join(report.warnings):
