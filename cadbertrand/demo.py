@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .bertrand import pair_at
+from .cli.common import Progress, format_frames
 from .errors import InputFileError
 from .frenet import frenet
 from .sources import load_curve, save_curve
@@ -36,12 +37,6 @@ def _normal_gap(a, b, t: float) -> float:
 
 def run_demo(args: argparse.Namespace) -> int:
     """Run the demonstration into ``args.output`` and print a summary with the paths."""
-    from .cli.common import Progress, format_frames
-    from .mate import bertrand_mate
-    from .occ import to_occ_edge, write_step
-    from .plot import plot_curves
-    from .shapes import bertrand_strip, tube, write_stl
-
     start = time.perf_counter()
     folder = Path(args.output)
     try:
@@ -49,7 +44,20 @@ def run_demo(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise InputFileError(f"{folder}: cannot create the demo folder ({exc.strerror})") from None
     written: list[Path] = []
-    progress = Progress(8, "demo")
+    with Progress(8, "demo") as progress:
+        _run(folder, written, progress)
+    print(f"\nwrote {len(written)} files in {time.perf_counter() - start:.1f} s:")
+    for path in written:
+        print(f"  {path}")
+    return 0
+
+
+def _run(folder: Path, written: list[Path], progress: Progress) -> None:
+    """The demonstration's steps; each written file goes into ``written``."""
+    from .mate import bertrand_mate
+    from .occ import to_occ_edge, write_step
+    from .plot import plot_curves
+    from .shapes import bertrand_strip, tube, write_stl
 
     def out(name: str) -> str:
         path = folder / name
@@ -58,13 +66,14 @@ def run_demo(args: argparse.Namespace) -> int:
         return str(path)
 
     paper = load_curve("example:paper-3.10")
-    print("== The seed's Example 3.10: b0..b3 = (4,2,2), (2,1,4), (3,4,1), (3,5,5) on [0, 1]")
-    print(format_frames(frenet(paper, np.array([0.0, 0.5, 1.0]), method="closed-form")))
+    echo = progress.echo
+    echo("== The seed's Example 3.10: b0..b3 = (4,2,2), (2,1,4), (3,4,1), (3,5,5) on [0, 1]")
+    echo(format_frames(frenet(paper, np.array([0.0, 0.5, 1.0]), method="closed-form")))
     pair = pair_at(paper, "start", theta=0.0, k=1.0, through=[4, 0, 3])
     printed = paper.with_control_points(PRINTED_PAIR)
     corrected_pts = ", ".join(f"({', '.join(f'{x:g}' for x in p)})" for p in pair.control_points)
-    print(f"\nBertrand pair at t = 0 (theta = 0, k = 1, c0 = (4,0,3)): c0..c3 = {corrected_pts}")
-    print(
+    echo(f"\nBertrand pair at t = 0 (theta = 0, k = 1, c0 = (4,0,3)): c0..c3 = {corrected_pts}")
+    echo(
         "Erratum E5: the seed prints c2 = (3,3,6), c3 = (3,4,10). That pair's normals at t = 0 "
         f"differ: |N1 x N2| = {_normal_gap(paper, printed, 0.0):.3f} (at t = 1: "
         f"{_normal_gap(paper, printed, 1.0):.1e}); the corrected pair's: "
@@ -80,7 +89,7 @@ def run_demo(args: argparse.Namespace) -> int:
     helix = load_curve("example:helix")
     mate, report = bertrand_mate(helix, 1.0)
     c = report.classification
-    print(
+    echo(
         f"\n== build123d Helix(pitch=5, height=20, radius=3): degree {helix.degree}, "
         f"{helix.n_control_points} poles; a {c.kind.value}"
     )
@@ -88,11 +97,11 @@ def run_demo(args: argparse.Namespace) -> int:
     f = frenet(helix, np.linspace(a, b, 5))
     r, h = 3.0, 5.0 / (2 * np.pi)
     kappa, tau = r / (r * r + h * h), h / (r * r + h * h)
-    print(
+    echo(
         f"curvature {f.curvature.min():.9f} .. {f.curvature.max():.9f} (exact {kappa:.9f}), "
         f"torsion {f.torsion.min():.9f} .. {f.torsion.max():.9f} (exact {tau:.9f})"
     )
-    print(
+    echo(
         f"mate at distance 1: degree {report.degree}, {report.n_control_points} poles, "
         f"max deviation {report.max_deviation:.2e}, "
         f"normals within {report.max_normal_angle:.1e} rad, "
@@ -114,8 +123,3 @@ def run_demo(args: argparse.Namespace) -> int:
     )
     write_stl(out("helix.stl"), [*tubes, strip], 0.02 * TUBE_RADIUS)
     plot_curves(out("helix.png"), [helix, mate], ["helix", "mate (d = 1)"], normals_between=(0, 1))
-    progress.close()
-    print(f"\nwrote {len(written)} files in {time.perf_counter() - start:.1f} s:")
-    for path in written:
-        print(f"  {path}")
-    return 0

@@ -145,19 +145,43 @@ def write_curve(curve: BSplineCurve, path: str, name: str) -> None:
 
 
 class Progress:
-    """Progress on stderr when it is a terminal; silent when piped or redirected."""
+    """Progress on stderr when it is a terminal; silent when piped or redirected.
+
+    A context manager: the progress line is cleared on the way out, error or not, so
+    an error message starts on a clean line.
+    """
 
     def __init__(self, total: int, label: str) -> None:
         self.total, self.label, self.done = total, label, 0
+        self.line = ""
         self.live = sys.stderr.isatty()
 
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
     def step(self, what: str) -> None:
+        """Count one step done and show it."""
         self.done += 1
+        self.line = f"{self.label}: {self.done}/{self.total} {what[:50]}"
         if self.live:
-            sys.stderr.write(f"\r{self.label}: {self.done}/{self.total} {what[:50]:<50}")
+            sys.stderr.write(f"\r{self.line}\x1b[K")
+            sys.stderr.flush()
+
+    def echo(self, text: str) -> None:
+        """Print ``text`` on stdout without tangling it with the progress line."""
+        if self.live and self.done:
+            sys.stderr.write("\r\x1b[K")
+            sys.stderr.flush()
+        print(text, flush=True)
+        if self.live and self.done:
+            sys.stderr.write(f"\r{self.line}\x1b[K")
             sys.stderr.flush()
 
     def close(self) -> None:
-        if self.live:
-            sys.stderr.write("\r" + " " * (len(self.label) + 60) + "\r")
+        """Clear the progress line."""
+        if self.live and self.done:
+            sys.stderr.write("\r\x1b[K")
             sys.stderr.flush()

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..curve import BSplineCurve
 from ..errors import InputFileError
 from ..sources import load_curve
 from .common import CURVE_HELP, Progress
@@ -33,19 +34,31 @@ def _cmd_export(args: argparse.Namespace) -> int:
             "an STL file holds surfaces, and curves have none: add --tube R or --strip"
         )
     steps = len(args.curves) + (len(args.curves) if args.tube is not None else 0) + int(args.strip)
-    progress = Progress(steps, "export")
-    curves, names = [], []
-    for source in args.curves:
-        curves.append(load_curve(source))
-        names.append(_display_name(source, len(names)))
-        progress.step(source)
-    if kind == ".png":
-        from ..plot import plot_curves
+    with Progress(steps, "export") as progress:
+        curves, names = [], []
+        for source in args.curves:
+            curves.append(load_curve(source))
+            names.append(_display_name(source, len(names)))
+            progress.step(source)
+        if kind == ".png":
+            from ..plot import plot_curves
 
-        size = plot_curves(out, curves, names, normals_between=(0, 1) if args.strip else None)
-        progress.close()
-        print(f"wrote {out} ({size[0]} x {size[1]} pixels)")
-        return 0
+            size = plot_curves(out, curves, names, normals_between=(0, 1) if args.strip else None)
+            summary = f"wrote {out} ({size[0]} x {size[1]} pixels)"
+        else:
+            summary = _write_shapes(args, out, kind, curves, names, progress)
+    print(summary)
+    return 0
+
+
+def _write_shapes(
+    args: argparse.Namespace,
+    out: str,
+    kind: str,
+    curves: list[BSplineCurve],
+    names: list[str],
+    progress: Progress,
+) -> str:
     from ..occ import to_occ_edge, write_step
     from ..shapes import bertrand_strip, tube, write_stl
 
@@ -65,9 +78,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
         write_stl(out, [s for _, s in shapes], deflection)
     else:
         write_step(out, shapes)
-    progress.close()
-    print(f"wrote {out}: " + ", ".join(name for name, _ in shapes))
-    return 0
+    return f"wrote {out}: " + ", ".join(name for name, _ in shapes)
 
 
 def _display_name(source: str, index: int) -> str:
