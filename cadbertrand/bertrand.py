@@ -107,7 +107,7 @@ def pair_at(
     k : float or (K,) floats
         The free coefficient of the second leg, ``Q2 = Q1 + k R(P1 - P0) + R(P2 - P1)``.
     offset : float or (K,) floats
-        Where the second curve passes: ``alpha(t) + offset N1(t)`` (ignored with ``through``).
+        Where the second curve passes: ``alpha(t) + offset N1(t)`` (not with ``through``).
     through : (3,) or (K, 3) floats, optional
         The point(s) the second curve passes through at the contacts.
     template : BSplineCurve, optional
@@ -149,6 +149,8 @@ def pair_at(
     ks = _per_contact("k", k, count)
     offsets = _per_contact("offset", offset, count)
     thr = _through_points(through, count)
+    if thr is not None and np.any(offsets != 0.0):
+        raise ParameterError("give offset or through, not both")
     frame = frenet(curve, u)
     bad = np.flatnonzero(~frame.valid)
     if bad.size:

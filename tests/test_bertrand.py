@@ -193,3 +193,5 @@ def test_refusals():
         pair_at(CUBIC, 1.5)
     with pytest.raises(ParameterError, match="'start', 'end'"):
         pair_at(CUBIC, "middle")
+    with pytest.raises(ParameterError, match="offset or through"):
+        pair_at(CUBIC, "start", offset=1.0, through=[0, 0, 0])
