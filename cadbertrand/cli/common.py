@@ -20,6 +20,7 @@ __all__ = [
     "CURVE_HELP",
     "Parser",
     "Progress",
+    "add_curve_and_at",
     "curve_output",
     "emit",
     "fmt_num",
@@ -64,6 +65,14 @@ def positive_int(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"not a positive integer: {text!r}")
     return value
+
+
+def add_curve_and_at(p: argparse.ArgumentParser, at_help: str, required: bool = False) -> None:
+    """The ``CURVE`` argument and the repeatable ``--at T`` option."""
+    p.add_argument("curve", metavar="CURVE", help=CURVE_HELP)
+    p.add_argument(
+        "--at", action="append", type=parameter, metavar="T", required=required, help=at_help
+    )
 
 
 def resolve_parameters(

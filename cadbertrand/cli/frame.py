@@ -6,7 +6,7 @@ import argparse
 
 from ..frenet import frenet
 from ..sources import dumps_records, load_curve
-from .common import CURVE_HELP, emit, format_frames, parameter, positive_int, resolve_parameters
+from .common import add_curve_and_at, emit, format_frames, positive_int, resolve_parameters
 
 __all__ = ["add_frame_command"]
 
@@ -36,14 +36,7 @@ def add_frame_command(sub: argparse._SubParsersAction) -> None:
         epilog=FRAME_EXAMPLE,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("curve", metavar="CURVE", help=CURVE_HELP)
-    p.add_argument(
-        "--at",
-        action="append",
-        type=parameter,
-        metavar="T",
-        help="a parameter (a number, 'start' or 'end'); repeat for more",
-    )
+    add_curve_and_at(p, "a parameter (a number, 'start' or 'end'); repeat for more")
     p.add_argument(
         "--samples",
         type=positive_int,

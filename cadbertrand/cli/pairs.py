@@ -10,9 +10,9 @@ from ..frenet import frenet
 from ..sources import dumps_json, load_curve
 from .common import (
     CURVE_HELP,
+    add_curve_and_at,
     curve_output,
     fmt_vec,
-    parameter,
     point,
     positive_int,
     resolve_parameters,
@@ -132,14 +132,8 @@ def add_pair_commands(sub: argparse._SubParsersAction) -> None:
         epilog=PAIR_EXAMPLE,
         formatter_class=raw,
     )
-    p.add_argument("curve", metavar="CURVE", help=CURVE_HELP)
-    p.add_argument(
-        "--at",
-        action="append",
-        type=parameter,
-        metavar="T",
-        required=True,
-        help="contact parameter: start, end or a number; repeat for more (one per span)",
+    add_curve_and_at(
+        p, "contact parameter: start, end or a number; repeat for more (one per span)", True
     )
     p.add_argument(
         "--theta",
