@@ -237,3 +237,30 @@ def test_pair_commands_bad_input(tmp_path, args):
     assert res.returncode == 2, (args, res.stdout, res.stderr)
     assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("command", ["frame", "pair", "mate", "check", "export", "demo"])
+def test_every_subcommand_help_shows_a_worked_example(command):
+    res = run(command, "--help")
+    assert res.returncode == 0
+    lines = res.stdout.splitlines()
+    start = max(i for i, line in enumerate(lines) if line in ("example:", "examples:"))
+    assert any(line.strip().startswith(f"cadbertrand {command}") for line in lines[start:])
+
+
+def test_pair_json_summary(tmp_path):
+    res = run(
+        "pair",
+        "example:paper-3.10",
+        "--at",
+        "0.3",
+        "--theta",
+        "0.4",
+        "-o",
+        tmp_path / "p.json",
+        "--json",
+    )
+    assert res.returncode == 0, res.stderr
+    summary = json.loads(res.stdout)
+    assert summary["chosen"] == [0, 1, 2, 3]  # a Bezier curve: its one span's points
+    assert summary["contacts"][0]["normal_angle"] <= 1e-9

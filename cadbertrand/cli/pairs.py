@@ -37,15 +37,21 @@ def _cmd_pair(args: argparse.Namespace) -> int:
     moved = curve.translated(f2.point[0] - f1.point[0])  # the default template (Thm 3.9)
     changed = np.flatnonzero(np.any(mate.control_points != moved.control_points, axis=1))
     write_curve(mate, out, "bertrand-pair")
+    angles = np.arctan2(
+        np.linalg.norm(np.cross(f1.normal, f2.normal), axis=1),
+        np.einsum("ij,ij->i", f1.normal, f2.normal),
+    )
+    if args.json:
+        contacts = [
+            {"t": float(t), "point": f2.point[i].tolist(), "normal_angle": float(angles[i])}
+            for i, t in enumerate(u)
+        ]
+        print(dumps_json({"contacts": contacts, "chosen": changed.tolist(), "output": out}))
+        return 0
     for i, t in enumerate(u):
-        ang = float(
-            np.arctan2(
-                np.linalg.norm(np.cross(f1.normal[i], f2.normal[i])), f1.normal[i] @ f2.normal[i]
-            )
-        )
         print(
             f"t = {t:.12g}: second curve through {fmt_vec(f2.point[i])}, "
-            f"angle between the normals {ang:.3g} rad"
+            f"angle between the normals {angles[i]:.3g} rad"
         )
     print(f"control points chosen (the rest are the first curve's, translated): {changed.tolist()}")
     print(f"wrote {out}")
@@ -159,6 +165,7 @@ def add_pair_commands(sub: argparse._SubParsersAction) -> None:
         help="the point the second curve passes through (one per --at)",
     )
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.json or OUT.step")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_cmd_pair)
 
     p = sub.add_parser(
