@@ -201,9 +201,13 @@ def _require_normal(curve: BSplineCurve, t: NDArray[np.float64]) -> None:
         )
 
 
-def _require_continuous_normal(curve: BSplineCurve, angle_tol: float) -> None:
+def _require_continuous_normal(
+    curve: BSplineCurve, distance: float, tol: float, angle_tol: float
+) -> None:
     """Refuse curves whose normal jumps at a knot (where the curve is only C1 or C0
-    and not G2 either): there ``alpha + lambda N`` itself jumps."""
+    and not G2 either): there ``alpha + lambda N`` itself jumps, by about
+    ``|lambda|`` times the angle. A jump within ``angle_tol`` that moves the offset
+    by no more than ``tol`` passes (build123d's helix: 1e-10 rad)."""
     from .bspline import left_piece
 
     a, b = curve.domain
@@ -213,7 +217,7 @@ def _require_continuous_normal(curve: BSplineCurve, angle_tol: float) -> None:
         right = frenet(curve, float(t))
         left = frenet(left_piece(curve, float(t)), float(t))
         jump = float(_line_angles(right.normal[None], left.normal[None])[0])
-        if not right.valid or not left.valid or jump > angle_tol:
+        if not right.valid or not left.valid or jump > angle_tol or abs(distance) * jump > tol:
             raise DegenerateGeometryError(
                 f"the principal normal jumps by {jump:.3g} rad at the knot t = {float(t)!r} "
                 "(the curve is not G2 there), so alpha + lambda N jumps too; split the curve "
@@ -361,8 +365,9 @@ def bertrand_mate(
         For a true Bertrand pair, the largest allowed angle (rad) between the mate's
         principal normal and the curve's at corresponding points: a fit within
         ``tol`` in position can still bend its normals, so these are refined too.
-        Default ``100 * tol`` (numerically): a mate fitted to ``tol = 1e-6`` has its
-        normals within 1e-4 rad, what :func:`cadbertrand.check_pair` asks by default.
+        Default ``100 * tol / L`` with ``L`` the size of the curve's control polygon
+        (``curve.scale``): for build123d's helix (``L = 22``) at ``tol = 1e-6``, 4.6e-6
+        rad, within the 1e-4 rad that :func:`cadbertrand.check_pair` asks by default.
         An offset that is no Bertrand mate has other normals; there only ``tol``
         applies.
 
@@ -383,12 +388,14 @@ def bertrand_mate(
     """
     distance = _number("distance", distance)
     tol = _number("tol", tol, positive=True)
-    angle_tol = _number("angle_tol", 100.0 * tol if angle_tol is None else angle_tol, positive=True)
+    if angle_tol is None:
+        angle_tol = 100.0 * tol / max(curve.scale, np.finfo(float).tiny)
+    angle_tol = _number("angle_tol", angle_tol, positive=True)
     if curve.degree < 2:
         raise DegenerateGeometryError("a degree-1 curve has no principal normal")
     check_t = check_samples(curve, check_per_span)
     _require_normal(curve, check_t)
-    _require_continuous_normal(curve, angle_tol)
+    _require_continuous_normal(curve, distance, tol, angle_tol)
     cls = classify(curve)
     notes: list[str] = []
     if cls.kind in (CurveKind.PLANAR, CurveKind.CIRCULAR_HELIX):

@@ -104,7 +104,7 @@ def check_pair(
 
     The default ``angle_tol`` of 1e-4 rad admits mates fitted to ``tol = 1e-6``:
     a position error ``e`` shows in the normal roughly as ``e / h^2`` over a span ``h``
-    (build123d's helix and its mate: 8e-6 rad).
+    (build123d's helix and its mate: 1.5e-6 rad).
     """
     if not (np.isfinite(tol) and tol > 0):
         raise ParameterError(f"tol must be a positive number, got {tol!r}")
