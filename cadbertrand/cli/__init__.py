@@ -30,7 +30,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 DEMO_EXAMPLE = """\
 examples:
   cadbertrand demo
-  cadbertrand demo -o /tmp/bertrand
+  cadbertrand demo -o my-demo
 """
 
 
