@@ -129,6 +129,15 @@ def frame_from_components(
     return FrenetFrame(t, point, tangent, normal, binormal, kappa, torsion, speed, valid, regular)
 
 
+def _freeze(frame: FrenetFrame) -> FrenetFrame:
+    """Make the frame's arrays read-only: the result is a value, like the curve."""
+    for name in frame.__dataclass_fields__:
+        value = getattr(frame, name)
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    return frame
+
+
 def _unwrap(frame: FrenetFrame) -> FrenetFrame:
     return FrenetFrame(*(getattr(frame, f)[0] for f in frame.__dataclass_fields__))
 
@@ -162,7 +171,7 @@ def frenet(
     """
     method = FrenetMethod(method)
     scalar = np.ndim(t) == 0
-    u = check_parameters(curve, t)
+    u = check_parameters(curve, t).copy()  # the frame owns (and freezes) its t
     a, b = curve.domain
     if method is FrenetMethod.CLOSED_FORM:
         from .closed_form import frenet_closed_form
@@ -171,4 +180,5 @@ def frenet(
     else:
         d = component_derivatives(curve, u, 3)
         frame = frame_from_components(u, d, curve.scale, b - a, curvature_rtol)
+    frame = _freeze(frame)
     return _unwrap(frame) if scalar else frame

@@ -136,3 +136,13 @@ def test_frame_assembly_on_an_analytic_helix(reparam):
     b = np.c_[c * sn, -c * cs, np.full_like(t, r)] / np.hypot(r, c)
     assert np.allclose(f.binormal, b, rtol=0, atol=1e-14)
     assert np.allclose(f.speed, p1 * np.hypot(r, c), rtol=1e-14)
+
+
+def test_frames_are_read_only_values():
+    t = np.linspace(0, 1, 4)
+    f = frenet(twisted_cubic(0.0, 1.0), t)
+    t[0] = 0.5  # the caller's array is not frozen along with the frame
+    assert f.t[0] == 0.0
+    for name in ("point", "tangent", "normal", "binormal", "curvature", "torsion", "valid"):
+        with pytest.raises(ValueError):
+            getattr(f, name)[0] = 0
