@@ -216,7 +216,7 @@ def _require_continuous_normal(
     for t in values[counts >= curve.degree - 1]:
         right = frenet(curve, float(t))
         left = frenet(left_piece(curve, float(t)), float(t))
-        jump = float(_line_angles(right.normal[None], left.normal[None])[0])
+        jump = float(line_angles(right.normal[None], left.normal[None])[0])
         if not right.valid or not left.valid or jump > angle_tol or abs(distance) * jump > tol:
             raise DegenerateGeometryError(
                 f"the principal normal jumps by {jump:.3g} rad at the knot t = {float(t)!r} "
@@ -253,7 +253,7 @@ def _gauss_samples(knots: NDArray[np.float64], count: int) -> NDArray[np.float64
     return np.r_[br[0], (mid[:, None] + np.outer(half, g)).ravel(), br[-1]]
 
 
-def _line_angles(n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.float64]:
+def line_angles(n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.float64]:
     """Angles (rad) between the lines of unit vectors ``n1``, ``n2`` ((m, 3) float)."""
     dots = np.abs(np.einsum("ij,ij->i", n1, n2))
     return np.arctan2(np.linalg.norm(np.cross(n1, n2), axis=1), dots)
@@ -314,7 +314,7 @@ def _fit_adaptive(
         angle = 0.0
         if angle_tol is not None:
             f = frenet(mate, target.t)
-            angles = np.where(f.valid, _line_angles(f.normal, target.normals), np.pi / 2)
+            angles = np.where(f.valid, line_angles(f.normal, target.normals), np.pi / 2)
             angle = float(angles.max())
             bad |= angles > angle_tol
         if not bad.any():
@@ -441,7 +441,7 @@ def bertrand_mate(
     # the report: measured afresh on the whole (densest) check sampling
     err = np.linalg.norm(evaluate(mate, target.t) - target.points, axis=1)
     f2 = frenet(mate, target.t)
-    angles = _line_angles(target.normals[f2.valid], f2.normal[f2.valid])
+    angles = line_angles(target.normals[f2.valid], f2.normal[f2.valid])
     max_angle = float(angles.max()) if angles.size else float("nan")
     if float(err.max()) > tol:
         notes.append(f"tolerance {tol:g} not reached: max deviation {float(err.max()):.3g}")

@@ -11,7 +11,7 @@ from .bspline import evaluate
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
-from .mate import check_samples
+from .mate import check_samples, line_angles
 
 __all__ = ["PairCheck", "check_pair"]
 
@@ -52,6 +52,8 @@ class PairCheck:
 
 def _meeting_parameters(
     b: BSplineCurve,
+    sb: NDArray[np.float64],
+    pb: NDArray[np.float64],
     origin: NDArray[np.float64],
     tangent: NDArray[np.float64],
     binormal: NDArray[np.float64],
@@ -59,13 +61,12 @@ def _meeting_parameters(
     """For each row of ``origin``/``tangent``/``binormal`` ((m, 3) float), the parameter of
     ``b`` where it crosses that normal plane nearest the normal line ((m,) float).
 
-    Crossings are bracketed on a dense sampling of ``b``; of several, the bracket
+    Crossings are bracketed on the samples ``sb`` of ``b`` (points ``pb``); of several, the bracket
     nearest the line is kept, and all brackets are refined together by bisection
     (60 halvings: below the parameter's rounding). Without a crossing, the sample
     nearest the line is returned.
     """
-    sb = check_samples(b, 32)
-    rel = evaluate(b, sb)[None, :, :] - origin[:, None, :]  # (m, M, 3)
+    rel = pb[None, :, :] - origin[:, None, :]  # (m, M, 3)
     h = np.einsum("ijk,ik->ij", rel, tangent)
     off = np.abs(np.einsum("ijk,ik->ij", rel, binormal))
     change = h[:, :-1] * h[:, 1:] <= 0
@@ -116,9 +117,11 @@ def check_pair(
     if not keep.size:
         raise DegenerateGeometryError("the first curve has no principal normal anywhere")
     # in blocks of samples: the bracketing holds (block, samples of b, 3) numbers
+    sb = check_samples(b, 32)
+    pb = evaluate(b, sb)
     s = np.concatenate(
         [
-            _meeting_parameters(b, fa.point[blk], fa.tangent[blk], fa.binormal[blk])
+            _meeting_parameters(b, sb, pb, fa.point[blk], fa.tangent[blk], fa.binormal[blk])
             for blk in np.array_split(keep, max(1, keep.size // 256))
         ]
     )
@@ -127,10 +130,7 @@ def check_pair(
     misses = np.abs(np.einsum("ij,ij->i", rel, fa.binormal[keep]))
     misses = np.maximum(misses, np.abs(np.einsum("ij,ij->i", rel, fa.tangent[keep])))
     lam = np.einsum("ij,ij->i", rel, fa.normal[keep])
-    na, nb = fa.normal[keep], fb.normal
-    normal_angles = np.arctan2(
-        np.linalg.norm(np.cross(na, nb), axis=1), np.abs(np.einsum("ij,ij->i", na, nb))
-    )
+    normal_angles = line_angles(fa.normal[keep], fb.normal)
     cos_t = np.clip(np.einsum("ij,ij->i", fa.tangent[keep], fb.tangent), -1.0, 1.0)
     tang = np.arccos(cos_t)
     miss = float(misses.max())
