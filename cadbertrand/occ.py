@@ -9,8 +9,12 @@ non-periodic, which OCCT does exactly), other curves through OCCT's
 ``GeomConvert.CurveToBSplineCurve``, which is exact for lines, conics, Bezier and
 trimmed curves. Rational weights are kept (CadQuery's ``nurbs.Curve.fromEdge`` drops
 them). An edge's curve is taken with the edge's location applied and restricted to
-the edge's parameter range, in the curve's own direction and parametrization
-(``BRep_Tool.Curve``); an edge's orientation flag is not applied.
+the edge's parameter range (``BRep_Tool.Curve``), in the curve's own
+parametrization. A ``REVERSED`` edge is taken reversed by default, so the curve runs
+the way the edge does (as build123d's ``position_at`` / ``tangent_at`` see it); OCCT
+reverses a B-spline exactly, mapping the parameter ``u`` to ``first + last - u`` on the
+same domain. ``from_occ(edge, oriented=False)`` keeps the underlying curve's
+direction (as ``BRep_Tool.Curve`` and CadQuery's ``positionAt`` do).
 """
 
 from __future__ import annotations
@@ -137,7 +141,7 @@ def _geom_to_bspline(geom: Any, first: float | None = None, last: float | None =
         ) from None
 
 
-def from_occ(obj: Any) -> BSplineCurve:
+def from_occ(obj: Any, *, oriented: bool = True) -> BSplineCurve:
     """A curve from an OCP ``Geom_Curve`` / ``TopoDS_Edge``, or a build123d/CadQuery ``Edge``.
 
     Parameters
@@ -146,6 +150,20 @@ def from_occ(obj: Any) -> BSplineCurve:
         ``Geom_BSplineCurve`` (taken as is; periodic made open), any other
         ``Geom_Curve`` (converted exactly by OCCT), ``TopoDS_Edge``, or an object
         with a ``wrapped`` ``TopoDS_Edge`` (build123d and CadQuery edges).
+    oriented : bool
+        For edges: apply the edge's orientation (default), so that a ``REVERSED``
+        edge gives the reversed curve, starting where build123d's
+        ``edge.position_at(0)`` is; its parameter is then ``first + last - u`` of
+        the underlying curve's ``u`` (same domain). ``False`` keeps the underlying
+        curve's direction and parameter. Curves (``Geom_Curve``) have no orientation.
+
+    Returns
+    -------
+    BSplineCurve
+        Parametrized by the curve's own parameter (for B-spline geometry the
+        parameter OCCT uses; conics get the parameter of their exact B-spline form),
+        not by build123d's 0..1 positions: use :func:`cadbertrand.frenet` on the
+        edge itself for those.
 
     Raises
     ------
@@ -155,7 +173,7 @@ def from_occ(obj: Any) -> BSplineCurve:
     """
     from OCP.BRep import BRep_Tool
     from OCP.Geom import Geom_Curve
-    from OCP.TopAbs import TopAbs_EDGE
+    from OCP.TopAbs import TopAbs_EDGE, TopAbs_REVERSED
     from OCP.TopoDS import TopoDS, TopoDS_Edge, TopoDS_Shape
 
     wrapped = getattr(obj, "wrapped", obj)
@@ -171,7 +189,11 @@ def from_occ(obj: Any) -> BSplineCurve:
         geom = BRep_Tool.Curve_s(edge, first, last)
         if geom is None:
             raise CurveError("the edge has no 3-D curve")
-        return _from_bspline(_geom_to_bspline(geom, first, last))
+        bs = _geom_to_bspline(geom, first, last)
+        if oriented and edge.Orientation() == TopAbs_REVERSED:
+            bs = bs.Copy()
+            bs.Reverse()
+        return _from_bspline(bs)
     raise CurveError(f"cannot make a curve of a {type(obj).__name__}; expected an edge or a curve")
 
 
