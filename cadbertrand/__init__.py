@@ -4,11 +4,20 @@ The numpy core (:mod:`~cadbertrand.curve`, :mod:`~cadbertrand.bspline`,
 :mod:`~cadbertrand.frenet`, :mod:`~cadbertrand.closed_form`) never imports a CAD
 kernel; :mod:`~cadbertrand.occ` talks to OpenCascade (OCP, build123d, CadQuery)
 and imports it only when called.
+
+The functions exported here that take a curve (``frenet``, ``pair_at``,
+``bertrand_mate``, ``check_pair``, ``classify``, ``tube``, ``bertrand_strip``,
+``write_step``, ``write_stl``, ``plot_curves``) are those of :mod:`cadbertrand.cad.api`:
+they take a ``BSplineCurve`` (straight to the numpy core) or an OCP, build123d or
+CadQuery edge or wire, and answer in the caller's world. build123d builder objects:
+``cadbertrand.BertrandMate``, ``Tube``, ``BertrandTubes`` (:mod:`cadbertrand.cad.bd_objects`,
+loaded on first use); CadQuery ``Workplane`` methods: ``import cadbertrand.cad.cq_plugin``.
 """
 
 from __future__ import annotations
 
-from .bertrand import pair_at
+from typing import Any
+
 from .bspline import derivative_curve, derivatives, evaluate, insert_knot, split
 from .curve import BSplineCurve
 from .errors import (
@@ -18,19 +27,44 @@ from .errors import (
     InputFileError,
     ParameterError,
 )
-from .frenet import FrenetFrame, FrenetMethod, frenet
-from .mate import Classification, CurveKind, MateReport, MateResult, bertrand_mate, classify
-from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge, write_step
-from .pair_check import PairCheck, check_pair
-from .plot import plot_curves
-from .shapes import bertrand_strip, tube, write_stl
+from .cad.api import (
+    WireMateReport,
+    bertrand_mate,
+    bertrand_strip,
+    check_pair,
+    classify,
+    frenet,
+    pair_at,
+    plot_curves,
+    tube,
+    write_step,
+    write_stl,
+)
+from .frenet import FrenetFrame, FrenetMethod
+from .mate import Classification, CurveKind, MateReport, MateResult
+from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge
+from .pair_check import PairCheck
 from .sources import EXAMPLES, load_curve, save_curve
 
 __version__ = "0.1.0"
 
+_BUILD123D_OBJECTS = ("BertrandMate", "BertrandTubes", "Tube")
+
+
+def __getattr__(name: str) -> Any:
+    """build123d's builder objects, imported (with build123d) on first use."""
+    if name in _BUILD123D_OBJECTS:
+        from .cad import bd_objects
+
+        return getattr(bd_objects, name)
+    raise AttributeError(f"module 'cadbertrand' has no attribute {name!r}")
+
+
 __all__ = [
     "EXAMPLES",
     "BSplineCurve",
+    "BertrandMate",
+    "BertrandTubes",
     "CadBertrandError",
     "Classification",
     "CurveError",
@@ -43,6 +77,8 @@ __all__ = [
     "MateResult",
     "PairCheck",
     "ParameterError",
+    "Tube",
+    "WireMateReport",
     "bertrand_mate",
     "bertrand_strip",
     "check_pair",

@@ -216,29 +216,55 @@ def quiet_kernel() -> Iterator[None]:
         os.close(null)
 
 
-def write_step(path: str, shapes: list[tuple[str, Any]]) -> None:
+def write_step(path: str, shapes: list[tuple[Any, ...]], assembly: str | None = None) -> None:
     """Write named OCP shapes (edges, faces, solids) to one STEP file, atomically.
 
-    Each ``(name, shape)`` becomes a product of that name (XCAF), which build123d,
-    CadQuery and CAD programs show as the part's name.
+    ``shapes`` holds ``(name, shape)`` or ``(name, shape, (r, g, b))`` items. They
+    become the parts of one assembly (named ``assembly``, default the file's stem),
+    each part and its instance carrying the name, so that build123d's
+    ``import_step``, CadQuery's ``Assembly.importStep`` and CAD programs show every
+    name; repeated names are made distinct (``tube``, ``tube-2``).
     """
+    from pathlib import Path
+
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Copy
     from OCP.IFSelect import IFSelect_RetDone
+    from OCP.Quantity import Quantity_Color, Quantity_TOC_RGB
     from OCP.STEPCAFControl import STEPCAFControl_Writer
     from OCP.STEPControl import STEPControl_AsIs
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
     from OCP.TDocStd import TDocStd_Document
-    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+    from OCP.TopLoc import TopLoc_Location
+    from OCP.XCAFDoc import XCAFDoc_ColorGen, XCAFDoc_DocumentTool
 
     from .sources import atomic_write
 
     doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
     tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
-    for name, shape in shapes:
-        label = tool.AddShape(shape, False)
-        TDataStd_Name.Set_s(label, TCollection_ExtendedString(name))
+    colors = XCAFDoc_DocumentTool.ColorTool_s(doc.Main())
+    top = tool.NewShape()
+    TDataStd_Name.Set_s(top, TCollection_ExtendedString(assembly or Path(path).stem or "shapes"))
+    seen: set[str] = set()
+    for item in shapes:
+        name, shape = item[0], item[1]
+        base, n = name, 2
+        while name in seen:
+            name, n = f"{base}-{n}", n + 1
+        seen.add(name)
+        if not tool.FindShape(shape).IsNull():  # the same shape twice: a part each
+            shape = BRepBuilderAPI_Copy(shape).Shape()
+        part = tool.AddShape(shape, False)
+        TDataStd_Name.Set_s(part, TCollection_ExtendedString(name))
+        instance = tool.AddComponent(top, part, TopLoc_Location())
+        TDataStd_Name.Set_s(instance, TCollection_ExtendedString(name))
+        if len(item) > 2 and item[2] is not None:
+            r, g, b = item[2]
+            colors.SetColor(part, Quantity_Color(r, g, b, Quantity_TOC_RGB), XCAFDoc_ColorGen)
+    tool.UpdateAssemblies()
     writer = STEPCAFControl_Writer()
     writer.SetNameMode(True)
+    writer.SetColorMode(True)
 
     def write(tmp: str) -> None:
         with quiet_kernel():
@@ -250,7 +276,8 @@ def write_step(path: str, shapes: list[tuple[str, Any]]) -> None:
 
 
 def read_step_names(path: str) -> list[str]:
-    """The product names of a STEP file's top-level shapes, in order."""
+    """The names of a STEP file's parts, in order: the components of its top-level
+    assembly (as cadbertrand writes them), else its top-level shapes."""
     from OCP.STEPCAFControl import STEPCAFControl_Reader
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
@@ -264,8 +291,14 @@ def read_step_names(path: str) -> list[str]:
     with quiet_kernel():
         reader.ReadFile(path)
         reader.Transfer(doc)
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
     labels = TDF_LabelSequence()
-    XCAFDoc_DocumentTool.ShapeTool_s(doc.Main()).GetFreeShapes(labels)
+    tool.GetFreeShapes(labels)
+    if labels.Length() == 1 and tool.IsAssembly_s(labels.Value(1)):
+        top = labels.Value(1)
+        labels = TDF_LabelSequence()
+        tool.GetComponents_s(top, labels)
+
     names = []
     for i in range(1, labels.Length() + 1):
         attr = TDataStd_Name()

@@ -17,6 +17,7 @@ to mesh.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,7 @@ from .errors import CurveError, InputFileError
 from .frenet import frenet
 from .occ import quiet_kernel, to_occ, to_occ_edge
 
-__all__ = ["bertrand_strip", "mesh_is_needed", "tube", "write_stl"]
+__all__ = ["bertrand_strip", "mesh_is_needed", "tube", "tube_along", "wire_of", "write_stl"]
 
 
 def tube(curve: BSplineCurve, radius: float) -> Any:
@@ -39,12 +40,19 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
         OCCT cannot close (for example a radius beyond the radius of curvature,
         where the tube would intersect itself).
     """
-    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
-    from OCP.BRepCheck import BRepCheck_Analyzer
-    from OCP.BRepOffsetAPI import BRepOffsetAPI_MakePipeShell
-    from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt
-    from OCP.Standard import Standard_Failure
+    start = _check_tube_radius(curve, radius)
+    return _sweep_circle([to_occ_edge(curve)], start.point, start.tangent, radius)
 
+
+def tube_along(curves: Sequence[BSplineCurve], radius: float) -> Any:
+    """One solid tube of ``radius`` along consecutive curves (a wire's edges, each
+    running the way the wire does), the radius checked on every curve."""
+    start = [_check_tube_radius(c, radius) for c in curves][0]
+    return _sweep_circle([wire_of(curves)], start.point, start.tangent, radius)
+
+
+def _check_tube_radius(curve: BSplineCurve, radius: float) -> Any:
+    """The frame at the start, after refusing radii the curve cannot carry."""
     if not (np.isfinite(radius) and radius > 0):
         raise CurveError(f"the tube radius must be a positive number, got {radius!r}")
     start = frenet(curve, curve.domain[0])
@@ -59,8 +67,27 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
             f"tube radius {radius:g} exceeds the smallest radius of curvature "
             f"{1 / kmax:.6g}: the tube would intersect itself"
         )
-    spine = BRepBuilderAPI_MakeWire(to_occ_edge(curve)).Wire()
-    axis = gp_Ax2(gp_Pnt(*start.point.tolist()), gp_Dir(*start.tangent.tolist()))
+    return start
+
+
+def _sweep_circle(spine_parts: Sequence[Any], point: Any, tangent: Any, radius: float) -> Any:
+    """OCCT's pipe sweep of a circle (in the normal plane at ``point``) along the
+    edges or wire ``spine_parts``, corrected-Frenet mode, closed into a solid."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
+    from OCP.BRepCheck import BRepCheck_Analyzer
+    from OCP.BRepOffsetAPI import BRepOffsetAPI_MakePipeShell
+    from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt
+    from OCP.Standard import Standard_Failure
+    from OCP.TopAbs import TopAbs_WIRE
+
+    if len(spine_parts) == 1 and spine_parts[0].ShapeType() == TopAbs_WIRE:
+        spine = spine_parts[0]
+    else:
+        maker = BRepBuilderAPI_MakeWire()
+        for part in spine_parts:
+            maker.Add(part)
+        spine = maker.Wire()
+    axis = gp_Ax2(gp_Pnt(*point.tolist()), gp_Dir(*tangent.tolist()))
     profile = BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(gp_Circ(axis, radius)).Edge()).Wire()
     try:
         with quiet_kernel():
@@ -99,6 +126,41 @@ def bertrand_strip(curve: BSplineCurve, mate: BSplineCurve) -> Any:
     if not maker.IsDone():  # pragma: no cover - a ruled B-spline surface always works
         raise CurveError("OpenCascade could not make the strip's face")
     return maker.Face()
+
+
+def wire_of(curves: Sequence[BSplineCurve]) -> Any:
+    """An OCP wire of consecutive curves whose ends meet within tolerance: a shared
+    vertex at each join, its tolerance the measured gap."""
+    from OCP.BRep import BRep_Builder
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
+    from OCP.gp import gp_Pnt
+    from OCP.TopoDS import TopoDS_Vertex
+
+    from .bspline import evaluate
+
+    builder = BRep_Builder()
+
+    def vertex(points: list[NDArray[np.float64]]) -> Any:
+        mid = np.mean(points, axis=0)
+        gap = max(float(np.linalg.norm(p - mid)) for p in points)
+        v = TopoDS_Vertex()
+        builder.MakeVertex(v, gp_Pnt(*mid.tolist()), max(1.001 * gap, 1e-7))
+        return v
+
+    starts = [evaluate(c, c.domain[0]) for c in curves]
+    ends = [evaluate(c, c.domain[1]) for c in curves]
+    vertices = [vertex([starts[0]])]
+    vertices += [vertex([ends[i], starts[i + 1]]) for i in range(len(curves) - 1)]
+    vertices.append(vertex([ends[-1]]))
+    wire = BRepBuilderAPI_MakeWire()
+    for i, c in enumerate(curves):
+        maker = BRepBuilderAPI_MakeEdge(to_occ(c), vertices[i], vertices[i + 1], *c.domain)
+        if not maker.IsDone():
+            raise CurveError(f"OpenCascade could not make edge {i} of the mate's wire")
+        wire.Add(maker.Edge())
+    if not wire.IsDone():
+        raise CurveError("OpenCascade could not join the mate's edges into a wire")
+    return wire.Wire()
 
 
 def mesh_is_needed(shapes: list[Any]) -> None:
