@@ -19,14 +19,6 @@ from __future__ import annotations
 from typing import Any
 
 from .bspline import derivative_curve, derivatives, evaluate, insert_knot, split
-from .curve import BSplineCurve
-from .errors import (
-    CadBertrandError,
-    CurveError,
-    DegenerateGeometryError,
-    InputFileError,
-    ParameterError,
-)
 from .cad.api import (
     WireMateReport,
     bertrand_mate,
@@ -39,6 +31,14 @@ from .cad.api import (
     tube,
     write_step,
     write_stl,
+)
+from .curve import BSplineCurve
+from .errors import (
+    CadBertrandError,
+    CurveError,
+    DegenerateGeometryError,
+    InputFileError,
+    ParameterError,
 )
 from .frenet import FrenetFrame, FrenetMethod
 from .mate import Classification, CurveKind, MateReport, MateResult

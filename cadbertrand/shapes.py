@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .curve import BSplineCurve
 from .errors import CurveError, InputFileError
@@ -47,7 +48,8 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
 def tube_along(curves: Sequence[BSplineCurve], radius: float) -> Any:
     """One solid tube of ``radius`` along consecutive curves (a wire's edges, each
     running the way the wire does), the radius checked on every curve."""
-    start = [_check_tube_radius(c, radius) for c in curves][0]
+    starts = [_check_tube_radius(c, radius) for c in curves]
+    start = starts[0]
     return _sweep_circle([wire_of(curves)], start.point, start.tangent, radius)
 
 

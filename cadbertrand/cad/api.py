@@ -18,10 +18,11 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from ..bertrand import pair_at as _pair_at
 from ..curve import BSplineCurve
@@ -203,7 +204,9 @@ def _join_check(path: Path, distance: float, tol: float) -> None:
                 f"the principal normal is undefined {where}: the mate has no start there; "
                 "split the wire at the join"
             )
-        jump = float(np.linalg.norm(fb.point + distance * fb.normal - fa.point - distance * fa.normal))
+        jump = float(
+            np.linalg.norm(fb.point + distance * fb.normal - fa.point - distance * fa.normal)
+        )
         if jump > tol / 3:
             angle = float(np.arccos(np.clip(fa.normal @ fb.normal, -1.0, 1.0)))
             raise DegenerateGeometryError(
@@ -271,7 +274,7 @@ def bertrand_mate(
 
     gaps = tuple(
         float(np.linalg.norm(evaluate(a, a.domain[1]) - evaluate(b, b.domain[0])))
-        for a, b in zip(mates[:-1], mates[1:], strict=True)
+        for a, b in pairwise(mates)
     )
     if gaps and max(gaps) > tol:  # pragma: no cover - guaranteed by the fits and the check
         raise CadBertrandError(f"the mate's edges meet {max(gaps):.3g} apart, beyond tol {tol:g}")
@@ -343,11 +346,15 @@ def tube(curve: Any, radius: float, *, label: str = "tube", color: Any = None) -
     if isinstance(curve, BSplineCurve):
         return _tube(curve, radius)
     path = as_path(curve)
-    solid = _tube(path.curves[0], radius) if len(path.curves) == 1 else tube_along(path.curves, radius)
+    solid = (
+        _tube(path.curves[0], radius) if len(path.curves) == 1 else tube_along(path.curves, radius)
+    )
     return shape_out(path.world, solid, label, color or COLORS["tube"])
 
 
-def bertrand_strip(curve: Any, mate: Any, *, label: str = "bertrand-strip", color: Any = None) -> Any:
+def bertrand_strip(
+    curve: Any, mate: Any, *, label: str = "bertrand-strip", color: Any = None
+) -> Any:
     """The ruled strip of common normals between ``curve`` and its ``mate``, by equal
     parameter (OCCT's ``GeomFill::Surface``; see :func:`cadbertrand.shapes.bertrand_strip`).
 
@@ -371,7 +378,11 @@ def _named(shapes: Any) -> list[tuple[str, Any, Any]]:
     """``(name, OCP shape, colour or None)`` for each item; repeated names made distinct."""
     if isinstance(shapes, Mapping):
         items: Iterable[Any] = list(shapes.items())
-    elif isinstance(shapes, (str, bytes)) or not isinstance(shapes, Iterable) or hasattr(shapes, "wrapped"):
+    elif (
+        isinstance(shapes, (str, bytes))
+        or not isinstance(shapes, Iterable)
+        or hasattr(shapes, "wrapped")
+    ):
         items = [shapes]
     else:
         items = list(shapes)

@@ -160,7 +160,10 @@ class Path:
         index = np.minimum(np.searchsorted(ends, s, side="right"), len(lengths) - 1)
         local = np.clip(s - (ends - lengths)[index], 0.0, lengths[index])
         t = np.array(
-            [_parameter_at(self.curves[i], d, lengths[i]) for i, d in zip(index, local, strict=True)]
+            [
+                _parameter_at(self.curves[i], d, lengths[i])
+                for i, d in zip(index, local, strict=True)
+            ]
         )
         return index, t
 
@@ -189,7 +192,7 @@ def _position_mode(world: World, position_mode: Any) -> bool:
     """Whether positions are distances (build123d ``PositionMode.LENGTH``)."""
     if position_mode is None:
         return False
-    value = getattr(position_mode, "value", position_mode)
+    value = getattr(position_mode, "name", position_mode)
     if world is World.BUILD123D and str(value).lower() in ("parameter", "length"):
         return str(value).lower() == "length"
     raise ParameterError(
@@ -239,11 +242,7 @@ def _edge_curves(edges: Sequence[Any]) -> list[BSplineCurve]:
 
     from ..occ import from_occ
 
-    return [
-        from_occ(e)
-        for e in edges
-        if not BRep_Tool.Degenerated_s(getattr(e, "wrapped", e))
-    ]
+    return [from_occ(e) for e in edges if not BRep_Tool.Degenerated_s(getattr(e, "wrapped", e))]
 
 
 def _forward() -> Any:
