@@ -53,6 +53,7 @@ def parts(tmp_path_factory):
     step = tmp_path_factory.mktemp("parts") / "handle.step"
     bd.export_step(handle, str(step))
     return {
+        "handle path": path,
         "box": box,
         "loft": loft,
         "sweep": sweep,
@@ -66,7 +67,8 @@ def curved_edges(part):
 
 
 def test_parts_have_reversed_edges(parts):
-    reversed_ = {name: sum(not e.is_forward for e in p.edges()) for name, p in parts.items()}
+    solids = {k: v for k, v in parts.items() if k != "handle path"}
+    reversed_ = {name: sum(not e.is_forward for e in p.edges()) for name, p in solids.items()}
     assert all(n > 0 for n in reversed_.values()), reversed_
 
 
@@ -138,6 +140,39 @@ def test_reversed_edge_against_occt_on_the_underlying_curve(parts):
                 assert angle(ours.normal, occ["normal"]) <= 1e-7
                 assert abs(ours.torsion - occ["torsion"]) <= 1e-6 * max(1.0, abs(occ["torsion"]))
         del geom
+
+
+def test_mates_of_a_filleted_boxs_arcs_run_the_edges_way(parts):
+    """Every circular edge of the filleted box (radius 1.5, reversed ones among them):
+    the mate at distance 0.5 is the concentric arc of radius 1, starting 0.5 along the
+    normal from where build123d says the edge starts."""
+    arcs = [e for e in parts["box"].edges() if e.geom_type.name == "CIRCLE"]
+    assert sum(not e.is_forward for e in arcs) >= 4
+    for edge in arcs:
+        mate, report = cb.bertrand_mate(edge, 0.5, tol=1e-7)
+        assert isinstance(mate, bd.Edge) and report.max_deviation <= 1e-7
+        start = cb.frenet(edge, 0.0)
+        assert np.allclose(vec(mate.position_at(0)), start.point + 0.5 * start.normal, atol=1e-7)
+        centre = start.point + 1.5 * start.normal
+        pts = np.array([vec(mate.position_at(u)) for u in np.linspace(0, 1, 9)])
+        assert np.abs(np.linalg.norm(pts - centre, axis=1) - 1.0).max() <= 1e-7
+        assert np.dot(vec(mate.tangent_at(0.5)), vec(edge.tangent_at(0.5))) > 0.999
+
+
+def test_frame_and_tube_along_the_handles_wire(parts):
+    """line - arc - line: the tube follows the whole wire (volume pi r^2 L); on the arc
+    the curvature is 1/2 and the normal points to the arc's centre (2, 0, 4)."""
+    path = parts["handle path"]
+    solid = cb.tube(path, 0.4)
+    assert isinstance(solid, bd.Solid) and solid.is_valid
+    assert abs(solid.volume - np.pi * 0.16 * path.length) <= 1e-4 * solid.volume
+    lengths = [e.length for e in path.edges()]
+    on_arc = (lengths[0] + 0.5 * lengths[1]) / sum(lengths)
+    f = cb.frenet(path, on_arc)
+    assert abs(f.curvature - 0.5) <= 1e-9
+    assert np.allclose(f.point + 2.0 * f.normal, [2, 0, 4], atol=1e-9)
+    straight = cb.frenet(path, 0.1 * lengths[0] / sum(lengths))
+    assert not straight.valid and straight.curvature == 0
 
 
 @pytest.fixture(scope="module")

@@ -159,33 +159,38 @@ class Path:
         ends = np.cumsum(lengths)
         index = np.minimum(np.searchsorted(ends, s, side="right"), len(lengths) - 1)
         local = np.clip(s - (ends - lengths)[index], 0.0, lengths[index])
-        t = np.array(
-            [
-                _parameter_at(self.curves[i], d, lengths[i])
-                for i, d in zip(index, local, strict=True)
-            ]
-        )
+        t = np.empty(u.size)
+        for i in np.unique(index):
+            rows = np.flatnonzero(index == i)
+            t[rows] = _parameters_at(self.curves[i], local[rows], float(lengths[i]))
         return index, t
 
 
-def _parameter_at(curve: BSplineCurve, distance: float, length: float) -> float:
-    """The parameter at arc length ``distance`` from the curve's start (OCCT's
-    ``GCPnts_AbscissaPoint``, the routine build123d and CadQuery use)."""
-    a, b = curve.domain
-    if distance <= 0.0:
-        return a
-    if distance >= length:
-        return b
+def _parameters_at(
+    curve: BSplineCurve, distances: NDArray[np.float64], length: float
+) -> NDArray[np.float64]:
+    """``(m,) float``: the parameters at arc lengths ``distances`` from the curve's start
+    (OCCT's ``GCPnts_AbscissaPoint``, the routine build123d and CadQuery use)."""
     from OCP.GCPnts import GCPnts_AbscissaPoint
     from OCP.GeomAdaptor import GeomAdaptor_Curve
 
     from ..occ import to_occ
 
+    a, b = curve.domain
     adaptor = GeomAdaptor_Curve(to_occ(curve))
-    point = GCPnts_AbscissaPoint(1e-12 * max(length, 1.0), adaptor, float(distance), a)
-    if not point.IsDone():  # pragma: no cover - OCCT converges on regular B-splines
-        raise ParameterError(f"OpenCascade found no point at arc length {distance:g}")
-    return float(min(max(point.Parameter(), a), b))
+    tol = 1e-12 * max(length, 1.0)
+    out = np.empty(distances.size)
+    for j, d in enumerate(distances.tolist()):
+        if d <= 0.0:
+            out[j] = a
+        elif d >= length:
+            out[j] = b
+        else:
+            point = GCPnts_AbscissaPoint(tol, adaptor, d, a)
+            if not point.IsDone():  # pragma: no cover - OCCT converges on regular B-splines
+                raise ParameterError(f"OpenCascade found no point at arc length {d:g}")
+            out[j] = min(max(point.Parameter(), a), b)
+    return out
 
 
 def _position_mode(world: World, position_mode: Any) -> bool:
