@@ -25,6 +25,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/frames.py
 	$(BIN)/python benchmarks/mate.py
+	$(BIN)/python benchmarks/native.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis

@@ -9,33 +9,31 @@ import cadquery as cq
 import numpy as np
 
 import cadbertrand as cb
+import cadbertrand.cad.cq_plugin  # adds the Workplane methods
 
 
 def main() -> None:
-    edge = (
-        cq.Workplane("XY")
-        .spline([(0, 0, 0), (10, 5, 3), (20, -5, 8), (30, 0, 12), (40, 6, 10)])
-        .val()
-    )
-    curve = cb.from_occ(edge)
-    a, b = curve.domain
-    t = a + 0.4 * (b - a)  # an interior parameter
+    wp = cq.Workplane("XY").spline([(0, 0, 0), (10, 5, 3), (20, -5, 8), (30, 0, 12), (40, 6, 10)])
 
-    # the second curve turns its tangent by 0.5 rad in the rectifying plane and
-    # passes 2 units along the normal; only the control points of t's span move
-    second = cb.pair_at(curve, t, theta=0.5, k=0.3, offset=2.0)
-    f1, f2 = cb.frenet(curve, t), cb.frenet(second, t)
+    # the second curve touches at positionAt(0.4), turns its tangent by 0.5 rad in the
+    # rectifying plane and passes 2 units along the normal; only the control points of
+    # that knot span move
+    second = wp.bertrandPairAt(0.4, theta=0.5, k=0.3, offset=2.0)
+    f1 = cb.frenet(wp, 0.4)
+    curve, pair = cb.from_occ(wp.val(), oriented=False), cb.from_occ(second.val())
+    t = float(cb.cad.world.as_path(wp).locate([0.4])[1][0])  # the curve parameter there
+    f2 = cb.frenet(pair, t)
     gap = np.degrees(
         np.arctan2(np.linalg.norm(np.cross(f1.normal, f2.normal)), f1.normal @ f2.normal)
     )
-    print(f"at t = {t:.4f}: angle between the principal normals {gap:.2e} degrees")
+    print(f"at positionAt(0.4) (t = {t:.4f} of {curve.domain}): normals {gap:.2e} degrees apart")
 
-    cq_second = cb.to_cadquery(second)
     assembly = cq.Assembly()
-    assembly.add(cq.Workplane().add(edge), name="curve")
-    assembly.add(cq.Workplane().add(cq_second), name="bertrand-pair")
+    assembly.add(wp, name="curve")
+    assembly.add(second, name="bertrand-pair")
     assembly.export("cq-pair.step")
-    print("wrote cq-pair.step")
+    cb.write_step("cq-pair-cb.step", {"curve": wp, "bertrand-pair": second})
+    print("wrote cq-pair.step (CadQuery) and cq-pair-cb.step (cadbertrand)")
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ CadQuery objects ``positionAt`` / ``tangentAt`` positions (``0..1`` by arc lengt
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from itertools import pairwise
@@ -244,6 +245,22 @@ def bertrand_mate(
     (the gaps are measured and reported in a :class:`WireMateReport`). A wire whose
     normal jumps or vanishes at a join is refused, the join named.
     """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = _mate_in_world(curve, distance, tol, angle_tol, max_refinements, check_per_span)
+    for w in caught:  # re-issued at the caller's line
+        warnings.warn(w.message, w.category, stacklevel=2)
+    return result
+
+
+def _mate_in_world(
+    curve: Any,
+    distance: float,
+    tol: float,
+    angle_tol: float | None,
+    max_refinements: int,
+    check_per_span: int,
+) -> MateResult:
     path = as_path(curve)
     if len(path.curves) == 1 and not path.is_wire:
         mate, report = _bertrand_mate(
