@@ -342,3 +342,49 @@ def test_cadquery_workplane_methods():
     assert isinstance(strip.val(), cq.Face)
     second = wp.bertrandPairAt(0.4, theta=0.3, offset=1.0)
     assert isinstance(second.val(), cq.Edge)
+
+
+def test_an_ocp_wire_is_walked_as_build123d_walks_it(parts):
+    wire = parts["handle path"]
+    u = np.array([0.1, 0.45, 0.9])
+    ours, theirs = cb.frenet(wire.wrapped, u), cb.frenet(wire, u)
+    assert np.allclose(ours.point, theirs.point, atol=1e-12)
+    assert np.allclose(ours.tangent, theirs.tangent, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "message"),
+    [
+        (lambda e, w: cb.frenet(e, 1.5), cb.ParameterError, r"positions must lie in \[0, 1\]"),
+        (lambda e, w: cb.frenet(e, [0.2, np.nan]), cb.ParameterError, "finite"),
+        (
+            lambda e, w: cb.frenet(cq.Edge(e.wrapped), 0.2, position_mode=bd.PositionMode.LENGTH),
+            cb.ParameterError,
+            "build123d edges and wires only",
+        ),
+        (
+            lambda e, w: cb.frenet(cb.from_occ(e), 0.2, position_mode=bd.PositionMode.LENGTH),
+            cb.ParameterError,
+            "build123d edges and wires only",
+        ),
+        (lambda e, w: cb.frenet(bd.Box(1, 1, 1), 0.2), cb.CurveError, "12 edges in 6 wires"),
+        (
+            lambda e, w: cb.frenet(cq.Workplane().box(1, 1, 1).edges(), 0.2),
+            cb.CurveError,
+            "the Workplane holds 12 objects",
+        ),
+        (lambda e, w: cb.frenet("edge", 0.2), cb.CurveError, "cannot make a curve of a str"),
+        (lambda e, w: cb.pair_at(w, 0.5), cb.CurveError, "pair_at works on one edge"),
+        (lambda e, w: cb.tube(e, -1.0), cb.CurveError, "positive"),
+        (lambda e, w: cb.bertrand_strip(w, e), cb.CurveError, "3 edges and 1 edges"),
+        (lambda e, w: cb.write_step("x.step", []), cb.CurveError, "nothing to write"),
+        (lambda e, w: cb.write_step("x.step", [("a", 3.0)]), cb.CurveError, "cannot write a float"),
+    ],
+)
+def test_bad_input_is_refused_in_one_line(parts, tmp_path, monkeypatch, call, error, message):
+    monkeypatch.chdir(tmp_path)
+    spline = bd.Spline((0, 0, 0), (1, 2, 0.5), (3, 1, 2))
+    with pytest.raises(error, match=message) as info:
+        call(spline, parts["handle path"])
+    assert "\n" not in str(info.value)
+    assert list(tmp_path.iterdir()) == []

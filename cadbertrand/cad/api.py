@@ -91,7 +91,7 @@ def frenet(
         own parameter, and ``|dC/du|`` for positions: the path's length for ``0..1``
         positions, 1 for distances.
     """
-    if isinstance(curve, BSplineCurve):
+    if isinstance(curve, BSplineCurve) and position_mode is None:
         return _frenet(curve, t, method=method, curvature_rtol=curvature_rtol)
     path = as_path(curve, position_mode)
     if path.uses_parameters:
@@ -157,7 +157,8 @@ def pair_at(
     world. Returns the second curve in the caller's world (a build123d ``Edge``
     labelled ``bertrand-pair``, a CadQuery ``Edge``, ...).
     """
-    if isinstance(curve, BSplineCurve) and (template is None or isinstance(template, BSplineCurve)):
+    plain = position_mode is None and isinstance(curve, BSplineCurve)
+    if plain and (template is None or isinstance(template, BSplineCurve)):
         return _pair_at(curve, at, theta, k, offset, through, template)
     path = as_path(curve, position_mode)
     one = path.single("pair_at")
