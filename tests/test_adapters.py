@@ -190,3 +190,17 @@ def test_ellipse_is_converted_exactly():
     # curvature at the end of the major axis: a / b^2
     f = frenet(curve, np.linspace(*curve.domain, 4001))
     assert abs(f.curvature.max() - 3.0 / 1.5**2) <= 1e-6
+
+
+def test_reversed_edges_are_taken_reversed_unless_asked_not_to():
+    """OCCT's exact reversal: the same domain, C_rev(t) = C(first + last - t)."""
+    curve = load_curve("example:paper-3.10")
+    edge = to_occ_edge(curve)
+    reversed_edge = edge.Reversed()
+    assert from_occ(reversed_edge, oriented=False) == curve
+    back = from_occ(reversed_edge)
+    assert back.domain == curve.domain
+    a, b = curve.domain
+    t = np.linspace(a, b, 17)
+    assert np.abs(evaluate(back, t) - evaluate(curve, a + b - t)).max() <= 1e-12
+    assert from_occ(reversed_edge.Reversed()) == curve

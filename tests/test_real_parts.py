@@ -201,6 +201,10 @@ def test_results_come_back_in_build123d(helix_pair):
     assert abs(part.part.volume - solid.volume) <= 1e-9 * solid.volume
 
 
+NOT_BERTRAND = "ignore:the curve is not a Bertrand curve:UserWarning"
+
+
+@pytest.mark.filterwarnings(NOT_BERTRAND)
 def test_results_come_back_in_cadquery_ocp_and_curves():
     from OCP.Geom import Geom_BSplineCurve
     from OCP.TopoDS import TopoDS_Edge
@@ -208,7 +212,8 @@ def test_results_come_back_in_cadquery_ocp_and_curves():
     wp = cq.Workplane("XY").spline([(0, 0, 0), (10, 5, 3), (20, -5, 8), (30, 0, 12)])
     edge = wp.val()
     curve = cb.from_occ(edge)
-    mate_curve, _ = cb.bertrand_mate(curve, 0.5, tol=1e-5)
+    with pytest.warns(UserWarning, match="not a Bertrand curve"):  # a spline: an offset only
+        mate_curve, _ = cb.bertrand_mate(curve, 0.5, tol=1e-5)
     assert isinstance(mate_curve, cb.BSplineCurve)
     for given, kind in ((edge, cq.Edge), (wp, cq.Edge)):
         mate, _ = cb.bertrand_mate(given, 0.5, tol=1e-5)
@@ -313,6 +318,10 @@ def test_builder_mode(helix_pair):
         insert(helix)
         made = cb.BertrandMate(distance=1.0)
     assert len(line.line.edges()) == 2 and made.label == "mate"
+    with bd.BuildLine() as single:
+        bd.Helix(pitch=5, height=10, radius=3)
+    assert isinstance(single.line, bd.Curve)  # a one-edge Curve is taken as its edge
+    assert np.allclose(cb.frenet(single.line, 0.3).point, vec(helix.position_at(0.3)), atol=1e-9)
     assert made.report.max_deviation <= 1e-6
     with bd.BuildPart() as part:
         with bd.BuildLine():
@@ -330,6 +339,7 @@ def test_builder_mode(helix_pair):
     assert cb.BertrandMate(helix, 1.0).edges()[0].geom_type.name == "BSPLINE"
 
 
+@pytest.mark.filterwarnings(NOT_BERTRAND)
 def test_cadquery_workplane_methods():
     import cadbertrand.cad.cq_plugin  # noqa: F401
 
