@@ -386,6 +386,8 @@ def test_an_ocp_wire_is_walked_as_build123d_walks_it(parts):
         (lambda e, w: cb.frenet("edge", 0.2), cb.CurveError, "cannot make a curve of a str"),
         (lambda e, w: cb.pair_at(w, 0.5), cb.CurveError, "pair_at works on one edge"),
         (lambda e, w: cb.tube(e, -1.0), cb.CurveError, "positive"),
+        (lambda e, w: cb.bertrand_mate(split_helix_wire(), "one"), cb.ParameterError, "distance"),
+        (lambda e, w: cb.bertrand_mate(split_helix_wire(), 1.0, tol=0), cb.ParameterError, "tol"),
         (lambda e, w: cb.bertrand_strip(w, e), cb.CurveError, "3 edges and 1 edges"),
         (lambda e, w: cb.write_step("x.step", []), cb.CurveError, "nothing to write"),
         (lambda e, w: cb.write_step("x.step", [("a", 3.0)]), cb.CurveError, "cannot write a float"),

@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike
 
 from ..bertrand import pair_at as _pair_at
 from ..curve import BSplineCurve
-from ..errors import CadBertrandError, CurveError, DegenerateGeometryError
+from ..errors import CadBertrandError, CurveError, DegenerateGeometryError, ParameterError
 from ..frenet import DEFAULT_CURVATURE_RTOL, FrenetFrame, FrenetMethod
 from ..frenet import frenet as _frenet
 from ..mate import Classification, MateReport, MateResult
@@ -191,6 +191,18 @@ class WireMateReport:
     tol: float
 
 
+def _number(name: str, value: object, positive: bool = False) -> float:
+    """``value`` as a finite float (and > 0 if ``positive``), else a ParameterError."""
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not np.isfinite(x) or (positive and x <= 0):
+        kind = "a positive number" if positive else "a finite number"
+        raise ParameterError(f"{name} must be {kind}, got {value!r}")
+    return x
+
+
 def _join_check(path: Path, distance: float, tol: float) -> None:
     """Refuse wires whose mate would jump at a join (the normal jumps or vanishes there)."""
     ends = np.cumsum(path.lengths)
@@ -273,9 +285,8 @@ def _mate_in_world(
             check_per_span=check_per_span,
         )
         return MateResult(curve_out(path, mate, "mate", COLORS["mate"]), report)
-    if not (np.isfinite(tol) and tol > 0):
-        raise CurveError(f"tol must be a positive number, got {tol!r}")
-    _join_check(path, float(distance), float(tol))
+    distance, tol = _number("distance", distance), _number("tol", tol, positive=True)
+    _join_check(path, distance, tol)
     mates, reports = [], []
     for c in path.curves:
         m, r = _bertrand_mate(
