@@ -130,9 +130,10 @@ def bertrand_strip(curve: BSplineCurve, mate: BSplineCurve) -> Any:
     return maker.Face()
 
 
-def wire_of(curves: Sequence[BSplineCurve]) -> Any:
+def wire_of(curves: Sequence[BSplineCurve], closed: bool = False) -> Any:
     """An OCP wire of consecutive curves whose ends meet within tolerance: a shared
-    vertex at each join, its tolerance the measured gap."""
+    vertex at each join, its tolerance the measured gap (``closed``: the last curve's
+    end joins the first one's start too)."""
     from OCP.BRep import BRep_Builder
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
     from OCP.gp import gp_Pnt
@@ -154,6 +155,8 @@ def wire_of(curves: Sequence[BSplineCurve]) -> Any:
     vertices = [vertex([starts[0]])]
     vertices += [vertex([ends[i], starts[i + 1]]) for i in range(len(curves) - 1)]
     vertices.append(vertex([ends[-1]]))
+    if closed:
+        vertices[0] = vertices[-1] = vertex([ends[-1], starts[0]])
     wire = BRepBuilderAPI_MakeWire()
     for i, c in enumerate(curves):
         maker = BRepBuilderAPI_MakeEdge(to_occ(c), vertices[i], vertices[i + 1], *c.domain)

@@ -266,6 +266,27 @@ def test_a_wire_gets_one_mate_wire():
     assert isinstance(strips, bd.Compound) and len(strips.faces()) == 2
 
 
+def test_a_closed_wire_gets_a_closed_mate():
+    """An ellipse (a = 3, b = 1.5) as two half arcs: planar, so every offset along the
+    normal is a Bertrand mate; the mate closes where the wire does."""
+    halves = [bd.Edge.make_ellipse(3.0, 1.5, start_angle=s, end_angle=s + 180) for s in (0, 180)]
+    wire = bd.Wire(halves)
+    assert wire.is_closed
+    mate, report = cb.bertrand_mate(wire, 0.5, tol=1e-6)
+    assert isinstance(mate, bd.Wire) and mate.is_closed and len(report.join_gaps) == 2
+    assert max(report.join_gaps) <= 1e-6
+    pts = np.array([vec(mate.position_at(u)) for u in np.linspace(0, 1, 25)])
+    assert np.all((pts[:, 0] / 3.0) ** 2 + (pts[:, 1] / 1.5) ** 2 < 1.0)  # inside
+    # every mate point lies 0.5 from the ellipse, on its inner side
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeVertex
+    from OCP.BRepExtrema import BRepExtrema_DistShapeShape
+    from OCP.gp import gp_Pnt
+
+    for p in pts:
+        d = BRepExtrema_DistShapeShape(BRepBuilderAPI_MakeVertex(gp_Pnt(*p)).Vertex(), wire.wrapped)
+        assert abs(d.Value() - 0.5) <= 1e-6
+
+
 @pytest.mark.xfail(
     reason="check_pair misses the meeting point at a curve's end when the mate's end lies "
     "a rounding outside the normal plane (pair_check._meeting_parameters), and takes a "

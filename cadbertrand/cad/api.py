@@ -178,7 +178,8 @@ class WireMateReport:
     max_deviation, max_normal_angle : float
         The largest over the edges.
     join_gaps : (k - 1,) tuple of float
-        Distances between consecutive mate edges at the joins, measured.
+        Distances between consecutive mate edges at the joins, measured (``k`` of
+        them for a closed wire, whose mate is closed too).
     is_bertrand_pair : bool
         Whether every edge with its mate edge is a Bertrand pair.
     """
@@ -203,15 +204,27 @@ def _number(name: str, value: object, positive: bool = False) -> float:
     return x
 
 
-def _join_check(path: Path, distance: float, tol: float) -> None:
-    """Refuse wires whose mate would jump at a join (the normal jumps or vanishes there)."""
+def _is_closed(path: Path) -> bool:
+    """Whether the wire's last edge ends where its first begins (within 1e-7 of its size)."""
+    from ..bspline import evaluate
+
+    first, last = path.curves[0], path.curves[-1]
+    gap = float(np.linalg.norm(evaluate(first, first.domain[0]) - evaluate(last, last.domain[1])))
+    return len(path.curves) > 1 and gap <= 1e-7 * max(1.0, first.scale, last.scale)
+
+
+def _join_check(path: Path, distance: float, tol: float, closed: bool) -> None:
+    """Refuse wires whose mate would jump at a join (the normal jumps or vanishes there);
+    a closed wire's closing join included."""
     ends = np.cumsum(path.lengths)
     total = float(ends[-1])
-    for i in range(len(path.curves) - 1):
-        a, b = path.curves[i], path.curves[i + 1]
+    count = len(path.curves)
+    for i in range(count - 1 + int(closed)):
+        a, b = path.curves[i], path.curves[(i + 1) % count]
         fa, fb = _frenet(a, a.domain[1]), _frenet(b, b.domain[0])
-        where = f"at the join of edges {i} and {i + 1} (position {ends[i] / total:.6g}, " + (
-            "point ({:.6g}, {:.6g}, {:.6g}))".format(*fa.point)
+        where = (
+            f"at the join of edges {i} and {(i + 1) % count} (position {ends[i] / total:.6g}, "
+            + ("point ({:.6g}, {:.6g}, {:.6g}))".format(*fa.point))
         )
         if not (fa.valid and fb.valid):
             raise DegenerateGeometryError(
@@ -229,10 +242,12 @@ def _join_check(path: Path, distance: float, tol: float) -> None:
             )
 
 
-def _wire_out(path: Path, curves: Sequence[BSplineCurve], label: str, color: str) -> Any:
+def _wire_out(
+    path: Path, curves: Sequence[BSplineCurve], label: str, color: str, closed: bool
+) -> Any:
     if path.world is World.CURVE:
         return list(curves)
-    return shape_out(path.world, wire_of(curves), label, color)
+    return shape_out(path.world, wire_of(curves, closed), label, color)
 
 
 def bertrand_mate(
@@ -256,7 +271,9 @@ def bertrand_mate(
     the offset points within ``tol / 3``) gets one mate: a wire of one mate edge per
     edge, each fitted within ``tol / 3``, so consecutive ones meet within ``tol``
     (the gaps are measured and reported in a :class:`WireMateReport`). A wire whose
-    normal jumps or vanishes at a join is refused, the join named.
+    normal jumps or vanishes at a join is refused, the join named. A closed wire
+    (its ends within ``1e-7`` of its size) gets a closed mate, the closing join
+    checked as the others.
     """
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -286,7 +303,8 @@ def _mate_in_world(
         )
         return MateResult(curve_out(path, mate, "mate", COLORS["mate"]), report)
     distance, tol = _number("distance", distance), _number("tol", tol, positive=True)
-    _join_check(path, distance, tol)
+    closed = _is_closed(path)
+    _join_check(path, distance, tol, closed)
     mates, reports = [], []
     for c in path.curves:
         m, r = _bertrand_mate(
@@ -303,7 +321,7 @@ def _mate_in_world(
 
     gaps = tuple(
         float(np.linalg.norm(evaluate(a, a.domain[1]) - evaluate(b, b.domain[0])))
-        for a, b in pairwise(mates)
+        for a, b in pairwise([*mates, mates[0]] if closed else mates)
     )
     if gaps and max(gaps) > tol:  # pragma: no cover - guaranteed by the fits and the check
         raise CadBertrandError(f"the mate's edges meet {max(gaps):.3g} apart, beyond tol {tol:g}")
@@ -316,7 +334,7 @@ def _mate_in_world(
         is_bertrand_pair=all(r.is_bertrand_pair for r in reports),
         tol=float(tol),
     )
-    return MateResult(_wire_out(path, mates, "mate", COLORS["mate"]), summary)  # type: ignore[arg-type]
+    return MateResult(_wire_out(path, mates, "mate", COLORS["mate"], closed), summary)  # type: ignore[arg-type]
 
 
 def _paired(a: Any, b: Any, what: str) -> tuple[Path, list[tuple[BSplineCurve, BSplineCurve]]]:
