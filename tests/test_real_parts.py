@@ -318,6 +318,9 @@ def test_step_round_trips_keep_every_name(tmp_path, helix_pair):
     back = bd.import_step(str(path))
     assert [c.label for c in back.children] == names
     assert abs(back.children[2].volume - solid.volume) <= 1e-6 * solid.volume
+    again = tmp_path / "again.step"  # what import_step returned, written again
+    cb.write_step(str(again), back)
+    assert [c.label for c in bd.import_step(str(again)).children] == names
     assembly = cq.Assembly.importStep(str(path))
     assert [n for n in assembly.objects if n != assembly.name] == names
     # CadQuery objects in, a Workplane too
@@ -333,7 +336,7 @@ def test_step_round_trips_keep_every_name(tmp_path, helix_pair):
     assert mesh.area > 0.99 * (solid.area + cb.bertrand_strip(helix, mate).area)
 
 
-def test_builder_mode(helix_pair):
+def test_builder_mode(helix_pair, tmp_path):
     helix = helix_pair[0]
     with bd.BuildLine() as line:
         insert(helix)
@@ -355,6 +358,8 @@ def test_builder_mode(helix_pair):
         tubes = cb.BertrandTubes(0.25, 1.0)
     assert len(both.part.solids()) == 2
     assert [c.label for c in tubes.children] == ["curve-tube", "mate-tube"]
+    cb.write_step(str(tmp_path / "tubes.step"), tubes)
+    assert read_step_names(str(tmp_path / "tubes.step")) == ["curve-tube", "mate-tube"]
     # algebra mode: the same objects outside a builder
     assert abs(cb.Tube(0.3, helix).volume - part.part.volume) <= 1e-9 * part.part.volume
     assert cb.BertrandMate(helix, 1.0).edges()[0].geom_type.name == "BSPLINE"

@@ -433,9 +433,13 @@ def _named(shapes: Any) -> list[tuple[str, Any, Any]]:
         items = [shapes]
     else:
         items = list(shapes)
+    flat: list[Any] = []
+    for item in items:  # a build123d shape with children (an assembly): its children
+        children = [] if isinstance(item, tuple) else list(getattr(item, "children", ()) or ())
+        flat += children if children and hasattr(item, "wrapped") else [item]
     out: list[tuple[str, Any, Any]] = []
     seen: set[str] = set()
-    for i, item in enumerate(items):
+    for i, item in enumerate(flat):
         if isinstance(item, tuple) and len(item) == 2 and isinstance(item[0], str):
             name, shape = item
         else:
@@ -466,8 +470,10 @@ def write_step(path: str, shapes: Any) -> None:
     """Write shapes to one STEP file, atomically, each a named part of one assembly.
 
     ``shapes`` is a list of ``(name, shape)`` pairs, a ``{name: shape}`` mapping, or
-    shapes alone (named by their build123d ``label``, else ``shape-I``); a shape may
-    be a ``BSplineCurve``, an OCP curve or shape, a build123d or CadQuery shape or a
+    shapes alone (named by their build123d ``label``, else ``shape-I``; a build123d
+    shape with ``children``, such as :class:`~cadbertrand.BertrandTubes` or what
+    ``import_step`` returns, is written as its children); a shape may be a
+    ``BSplineCurve``, an OCP curve or shape, a build123d or CadQuery shape or a
     CadQuery ``Workplane``. Repeated names are made distinct (``tube``, ``tube-2``).
     build123d's ``import_step`` and CadQuery's ``Assembly.importStep`` read every
     name back; build123d colours are written too.
