@@ -281,9 +281,13 @@ def read_step_names(path: str) -> list[str]:
     from OCP.STEPCAFControl import STEPCAFControl_Reader
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
-    from OCP.TDF import TDF_LabelSequence
     from OCP.TDocStd import TDocStd_Document
     from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
+    try:
+        from OCP.TDF import TDF_LabelSequence
+    except ImportError:  # OCP 8: the collection under its template name
+        from OCP.collections import Sequence_TDF_Label as TDF_LabelSequence
 
     doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
     reader = STEPCAFControl_Reader()

@@ -21,7 +21,13 @@ from cadbertrand.occ import read_step_names
 from .conftest import angle, occ_apparatus
 
 bd = pytest.importorskip("build123d")
-cq = pytest.importorskip("cadquery")
+
+
+@pytest.fixture(scope="module")
+def cq():
+    """CadQuery, where installed (the build123d 0.13 / OCP 8 environment has none)."""
+    return pytest.importorskip("cadquery")
+
 
 insert = getattr(bd, "insert", None) or bd.add
 POSITIONS = np.r_[0.0, 0.0371, 0.2113, 0.4789, 0.6017, 0.8333, 0.9629, 1.0]
@@ -103,7 +109,7 @@ def test_positions_and_tangents_are_build123ds(parts, name):
 
 
 @pytest.mark.parametrize("name", ["box", "loft", "handle"])
-def test_positions_and_tangents_are_cadquerys(parts, name):
+def test_positions_and_tangents_are_cadquerys(parts, name, cq):
     part = parts[name]
     size = max(1.0, part.bounding_box().diagonal)
     shapes = [cq.Edge(e.wrapped) for e in part.edges() if e.length > 1e-9]
@@ -205,7 +211,7 @@ NOT_BERTRAND = "ignore:the curve is not a Bertrand curve:UserWarning"
 
 
 @pytest.mark.filterwarnings(NOT_BERTRAND)
-def test_results_come_back_in_cadquery_ocp_and_curves():
+def test_results_come_back_in_cadquery_ocp_and_curves(cq):
     from OCP.Geom import Geom_BSplineCurve
     from OCP.TopoDS import TopoDS_Edge
 
@@ -321,19 +327,33 @@ def test_step_round_trips_keep_every_name(tmp_path, helix_pair):
     again = tmp_path / "again.step"  # what import_step returned, written again
     cb.write_step(str(again), back)
     assert [c.label for c in bd.import_step(str(again)).children] == names
-    assembly = cq.Assembly.importStep(str(path))
-    assert [n for n in assembly.objects if n != assembly.name] == names
-    # CadQuery objects in, a Workplane too
-    edge = cq.Workplane("XY").spline([(0, 0, 0), (10, 5, 3), (20, -5, 8)])
-    cq_path = tmp_path / "cq.step"
-    cb.write_step(str(cq_path), {"spline": edge, "tube": cb.tube(edge.val(), 0.2)})
-    assert [n for n in cq.Assembly.importStep(str(cq_path)).objects][1:] == ["spline", "tube"]
     stl = tmp_path / "pair.stl"
     cb.write_stl(str(stl), [solid, cb.bertrand_strip(helix, mate)], 0.005)
     import trimesh
 
     mesh = trimesh.load(str(stl))
     assert mesh.area > 0.99 * (solid.area + cb.bertrand_strip(helix, mate).area)
+
+
+def test_step_files_open_in_cadquery(tmp_path, helix_pair, cq):
+    helix, mate, _ = helix_pair
+    path = tmp_path / "pair.step"
+    cb.write_step(str(path), [helix, mate, cb.tube(helix, 0.3), ("tube", cb.tube(mate, 0.3))])
+    assembly = cq.Assembly.importStep(str(path))
+    assert [n for n in assembly.objects if n != assembly.name] == [
+        "shape-0",
+        "mate",
+        "tube",
+        "tube-2",
+    ]
+    # CadQuery objects in, a Workplane too
+    edge = cq.Workplane("XY").spline([(0, 0, 0), (10, 5, 3), (20, -5, 8)])
+    cq_path = tmp_path / "cq.step"
+    solid = cb.tube(edge.val(), 0.2)
+    cb.write_step(str(cq_path), {"spline": edge, "tube": solid})
+    back = cq.Assembly.importStep(str(cq_path))
+    assert list(back.objects)[1:] == ["spline", "tube"]
+    assert abs(back.objects["tube"].obj.Volume() - solid.Volume()) <= 1e-6 * solid.Volume()
 
 
 def test_builder_mode(helix_pair, tmp_path):
@@ -366,7 +386,7 @@ def test_builder_mode(helix_pair, tmp_path):
 
 
 @pytest.mark.filterwarnings(NOT_BERTRAND)
-def test_cadquery_workplane_methods():
+def test_cadquery_workplane_methods(cq):
     import cadbertrand.cad.cq_plugin  # noqa: F401
 
     wp = cq.Workplane("XY").spline([(0, 0, 0), (10, 5, 3), (20, -5, 8), (30, 0, 12)])
@@ -388,15 +408,22 @@ def test_an_ocp_wire_is_walked_as_build123d_walks_it(parts):
     assert np.allclose(ours.tangent, theirs.tangent, atol=1e-12)
 
 
+def cq_module():
+    return pytest.importorskip("cadquery")
+
+
 @pytest.mark.parametrize(
     ("call", "error", "message"),
     [
         (lambda e, w: cb.frenet(e, 1.5), cb.ParameterError, r"positions must lie in \[0, 1\]"),
         (lambda e, w: cb.frenet(e, [0.2, np.nan]), cb.ParameterError, "finite"),
-        (
-            lambda e, w: cb.frenet(cq.Edge(e.wrapped), 0.2, position_mode=bd.PositionMode.LENGTH),
+        pytest.param(
+            lambda e, w: cb.frenet(
+                cq_module().Edge(e.wrapped), 0.2, position_mode=bd.PositionMode.LENGTH
+            ),
             cb.ParameterError,
             "build123d edges and wires only",
+            id="cq edge with position_mode",
         ),
         (
             lambda e, w: cb.frenet(cb.from_occ(e), 0.2, position_mode=bd.PositionMode.LENGTH),
@@ -404,10 +431,11 @@ def test_an_ocp_wire_is_walked_as_build123d_walks_it(parts):
             "build123d edges and wires only",
         ),
         (lambda e, w: cb.frenet(bd.Box(1, 1, 1), 0.2), cb.CurveError, "12 edges in 6 wires"),
-        (
-            lambda e, w: cb.frenet(cq.Workplane().box(1, 1, 1).edges(), 0.2),
+        pytest.param(
+            lambda e, w: cb.frenet(cq_module().Workplane().box(1, 1, 1).edges(), 0.2),
             cb.CurveError,
             "the Workplane holds 12 objects",
+            id="cq workplane of 12 edges",
         ),
         (lambda e, w: cb.frenet("edge", 0.2), cb.CurveError, "cannot make a curve of a str"),
         (lambda e, w: cb.pair_at(w, 0.5), cb.CurveError, "pair_at works on one edge"),

@@ -206,12 +206,18 @@ def _position_mode(world: World, position_mode: Any) -> bool:
     )
 
 
-def _ordered_occ_edges(wire: Any) -> list[Any]:
-    from OCP.BRepTools import BRepTools_WireExplorer
+def _topods_wire(shape: Any) -> Any:
+    """``TopoDS.Wire_s`` (OCP 7.9) or ``TopoDS.Wire`` (OCP 8, no ``_s`` suffix)."""
     from OCP.TopoDS import TopoDS
 
+    return (getattr(TopoDS, "Wire_s", None) or TopoDS.Wire)(shape)
+
+
+def _ordered_occ_edges(wire: Any) -> list[Any]:
+    from OCP.BRepTools import BRepTools_WireExplorer
+
     out = []
-    explorer = BRepTools_WireExplorer(TopoDS.Wire_s(wire))
+    explorer = BRepTools_WireExplorer(_topods_wire(wire))
     while explorer.More():
         out.append(explorer.Current())
         explorer.Next()
@@ -318,9 +324,7 @@ def as_path(obj: Any, position_mode: Any = None) -> Path:
     from OCP.TopAbs import TopAbs_WIRE
 
     if hasattr(obj, "ShapeType") and not obj.IsNull() and obj.ShapeType() == TopAbs_WIRE:
-        from OCP.TopoDS import TopoDS
-
-        wire = TopoDS.Wire_s(obj)
+        wire = _topods_wire(obj)
         curves = _edge_curves(_ordered_occ_edges(wire.Oriented(_forward())))
         if wire.Orientation() != _forward():
             curves = [_reverse(c) for c in reversed(curves)]
