@@ -18,6 +18,7 @@ to mesh.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
@@ -45,10 +46,29 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
     return _sweep_circle([to_occ_edge(curve)], start.point, start.tangent, radius)
 
 
+#: Largest turn of the tangent (rad) at a join of a wire that a tube follows smoothly.
+JOIN_ANGLE_TOL = 1e-3
+
+
 def tube_along(curves: Sequence[BSplineCurve], radius: float) -> Any:
     """One solid tube of ``radius`` along consecutive curves (a wire's edges, each
-    running the way the wire does), the radius checked on every curve."""
+    running the way the wire does), the radius checked on every curve.
+
+    Raises
+    ------
+    CurveError
+        As :func:`tube`, and where the tangent turns by more than
+        ``JOIN_ANGLE_TOL`` at a join (the tube would kink there), naming the join.
+    """
     starts = [_check_tube_radius(c, radius) for c in curves]
+    for i, (a, b) in enumerate(pairwise(curves)):
+        ta, tb = frenet(a, a.domain[1]).tangent, frenet(b, b.domain[0]).tangent
+        turn = float(np.arctan2(np.linalg.norm(np.cross(ta, tb)), np.dot(ta, tb)))
+        if not turn <= JOIN_ANGLE_TOL:
+            raise CurveError(
+                f"the tangent turns by {turn:.3g} rad at the join of edges {i} and {i + 1}: "
+                "a tube would kink there; give the edges one by one"
+            )
     start = starts[0]
     return _sweep_circle([wire_of(curves)], start.point, start.tangent, radius)
 

@@ -380,8 +380,11 @@ def test_builder_mode(helix_pair, tmp_path):
     assert [c.label for c in tubes.children] == ["curve-tube", "mate-tube"]
     cb.write_step(str(tmp_path / "tubes.step"), tubes)
     assert read_step_names(str(tmp_path / "tubes.step")) == ["curve-tube", "mate-tube"]
-    # algebra mode: the same objects outside a builder
-    assert abs(cb.Tube(0.3, helix).volume - part.part.volume) <= 1e-9 * part.part.volume
+    # algebra mode: the same objects outside a builder, with joints at the ends
+    alone = cb.Tube(0.3, helix)
+    assert abs(alone.volume - part.part.volume) <= 1e-9 * part.part.volume
+    assert np.allclose(vec(alone.joints["end"].location.position), vec(helix @ 1), atol=1e-9)
+    assert np.allclose(vec(alone.joints["start"].location.z_axis.direction), -vec(helix % 0))
     assert cb.BertrandMate(helix, 1.0).edges()[0].geom_type.name == "BSPLINE"
 
 
@@ -440,6 +443,11 @@ def cq_module():
         (lambda e, w: cb.frenet("edge", 0.2), cb.CurveError, "cannot make a curve of a str"),
         (lambda e, w: cb.pair_at(w, 0.5), cb.CurveError, "pair_at works on one edge"),
         (lambda e, w: cb.tube(e, -1.0), cb.CurveError, "positive"),
+        (
+            lambda e, w: cb.tube(bd.Polyline((0, 0, 0), (3, 0, 0), (3, 3, 1)), 0.2),
+            cb.CurveError,
+            "turns by 1.57 rad at the join of edges 0 and 1",  # (1, 0, 0) against (0, 3, 1)
+        ),
         (lambda e, w: cb.bertrand_mate(split_helix_wire(), "one"), cb.ParameterError, "distance"),
         (lambda e, w: cb.bertrand_mate(split_helix_wire(), 1.0, tol=0), cb.ParameterError, "tol"),
         (lambda e, w: cb.bertrand_strip(w, e), cb.CurveError, "3 edges and 1 edges"),

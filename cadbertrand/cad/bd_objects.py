@@ -92,6 +92,9 @@ class Tube(bd.BasePartObject):
         Default: the ``BuildPart`` context's pending edges (a ``BuildLine`` inside it).
     label, color, rotation, align, mode
         As for build123d's parts.
+
+    Joints: ``"start"`` and ``"end"`` (rigid), at the path's ends, their z axes pointing
+    out of the tube.
     """
 
     def __init__(
@@ -112,6 +115,9 @@ class Tube(bd.BasePartObject):
         super().__init__(part=solid, rotation=rotation, align=align, mode=mode)
         self.label = label
         self.color = bd.Color(color)
+        # joints at the ends, as bd_warehouse's Pipe has ("inlet" / "outlet" there)
+        bd.RigidJoint("start", self, bd.Location(bd.Plane(path @ 0, z_dir=-(path % 0))))
+        bd.RigidJoint("end", self, bd.Location(bd.Plane(path @ 1, z_dir=path % 1)))
 
 
 class BertrandTubes(bd.BasePartObject):
