@@ -12,8 +12,12 @@ volumes, and the STEP files read back by build123d and CadQuery.
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import cadbertrand as cb
 from cadbertrand.occ import read_step_names
@@ -221,8 +225,8 @@ def test_results_come_back_in_cadquery_ocp_and_curves(cq):
     with pytest.warns(UserWarning, match="not a Bertrand curve"):  # a spline: an offset only
         mate_curve, _ = cb.bertrand_mate(curve, 0.5, tol=1e-5)
     assert isinstance(mate_curve, cb.BSplineCurve)
-    for given, kind in ((edge, cq.Edge), (wp, cq.Edge)):
-        mate, _ = cb.bertrand_mate(given, 0.5, tol=1e-5)
+    for source, kind in ((edge, cq.Edge), (wp, cq.Edge)):
+        mate, _ = cb.bertrand_mate(source, 0.5, tol=1e-5)
         assert isinstance(mate, kind)
         assert cb.from_occ(mate) == mate_curve  # the same fit as on the plain curve
     assert isinstance(cb.tube(edge, 0.2), cq.Solid)
@@ -462,3 +466,62 @@ def test_bad_input_is_refused_in_one_line(parts, tmp_path, monkeypatch, call, er
         call(spline, parts["handle path"])
     assert "\n" not in str(info.value)
     assert list(tmp_path.iterdir()) == []
+
+
+GAUSS = np.polynomial.legendre.leggauss(48)
+
+
+def gauss_arc_length(curve: cb.BSplineCurve, t: float) -> float:
+    """Arc length from the start to ``t``: 48-point Gauss-Legendre on eight pieces of
+    every knot span (independent of OCCT; converged to rounding on these splines)."""
+    g, w = GAUSS
+    a = curve.domain[0]
+    cuts = np.r_[a, [k for k in np.unique(curve.knots) if a < k < t], t]
+    total = 0.0
+    for lo, hi in pairwise(cuts):
+        for x0, x1 in pairwise(np.linspace(lo, hi, 9)):
+            x = (x0 + x1) / 2 + (x1 - x0) / 2 * g
+            total += (
+                (x1 - x0) / 2 * float(w @ np.linalg.norm(cb.derivatives(curve, x, 1)[1], axis=1))
+            )
+    return total
+
+
+@settings(max_examples=15)
+@given(
+    st.lists(
+        st.tuples(st.floats(-10, 10), st.floats(-10, 10), st.floats(-10, 10)),
+        min_size=3,
+        max_size=6,
+        unique=True,
+    ),
+    st.booleans(),
+    st.floats(0.02, 0.98),
+)
+def test_positions_on_random_splines_are_fractions_of_the_arc_length(points, flip, u):
+    """Random build123d splines, forward or REVERSED: the point at position ``u`` is
+    where the arc length (Gauss-Legendre) reaches ``u`` times the length, within 1e-12
+    of it.
+
+    build123d's own ``position_at`` is that point only as far as OCCT's arc length at
+    its default tolerance goes: on ``Spline((0, 0, 0), (0, 0, 1), (0, 1, 0))`` its
+    length is 0.44 % short and ``position_at(0.5)`` 5.4e-3 off (on 15 random splines of
+    3-6 points, lengths off by up to 1.5 %); where its length is right to 1e-9, point
+    and tangent agree with ``position_at`` / ``tangent_at`` within 1e-8.
+    """
+    from scipy.optimize import brentq
+
+    pts = np.array(points)
+    assume(np.linalg.norm(np.diff(pts, axis=0), axis=1).min() > 0.5)
+    edge = bd.Spline(*points)
+    if flip:
+        edge = bd.Edge(edge.wrapped.Reversed())
+    curve = cb.from_occ(edge)  # runs the way the edge does
+    a, b = curve.domain
+    total = gauss_arc_length(curve, b)
+    t = brentq(lambda x: gauss_arc_length(curve, x) - u * total, a, b, xtol=1e-15)
+    f = cb.frenet(edge, u)
+    assert np.linalg.norm(f.point - cb.evaluate(curve, t)) <= 1e-12 * total
+    if abs(edge.length - total) <= 1e-9 * total:
+        assert np.linalg.norm(f.point - vec(edge.position_at(u))) <= 1e-8 * total
+        assert np.linalg.norm(f.tangent - vec(edge.tangent_at(u))) <= 1e-8

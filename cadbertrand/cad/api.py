@@ -77,7 +77,12 @@ def frenet(
         ``.tangent == edge.tangent_at(u)`` (distances with
         ``position_mode=PositionMode.LENGTH``). On a CadQuery edge or wire: its
         ``positionAt`` / ``tangentAt`` positions, ``0..1`` by arc length. At a join of
-        a wire the next edge is taken.
+        a wire the next edge is taken. The arc length is OCCT's
+        ``GCPnts_AbscissaPoint`` at a tolerance of ``1e-12`` of the length (checked
+        against Gauss-Legendre quadrature to 1e-12); build123d and CadQuery call it at
+        OCCT's default tolerance, which on some splines is off by up to 1.5 % of the
+        length (``position_at`` then differs by as much; on the parts tested they
+        agree within 1e-9 of the part's size).
     position_mode : build123d ``PositionMode``, optional
         For build123d input only.
     method, curvature_rtol
