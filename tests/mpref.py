@@ -33,6 +33,7 @@ from mpmath.ctx_mp import MPContext
 __all__ = [
     "DPS",
     "ILL_POSED_FLOOR",
+    "WELL_POSED_CURVATURE",
     "WELL_POSED_FLOOR",
     "Apparatus",
     "CurveData",
@@ -58,6 +59,8 @@ _EXACT_ZERO = _mpf("1e-40")
 
 #: Normal floor (rad) at or below which a point is well-posed.
 WELL_POSED_FLOOR = 1e-14
+#: Relative curvature floor at or below which a point can be well-posed.
+WELL_POSED_CURVATURE = 1e-10
 #: Normal floor (rad) above which a point is ill-posed.
 ILL_POSED_FLOOR = 1e-5
 
@@ -297,11 +300,8 @@ def derivatives(curve: Any, t: float, span: int | None = None) -> list[list[Any]
 
 
 # -- conditioning floor ---------------------------------------------------------------
-def _nudge(x: float, s: int) -> float:
-    """``x`` moved by one ulp towards ``s * inf``; zero stays zero (a relative change)."""
-    if x == 0.0:
-        return 0.0
-    return float(np.nextafter(x, s * np.inf))
+#: One ulp of 1.0, the relative size of the data changes of the floor.
+ULP = 2.0**-52
 
 
 @dataclass(frozen=True)
@@ -313,11 +313,14 @@ class Reference:
     exact : Apparatus
         The 60-digit apparatus of the float data.
     floor : dict[str, float]
-        Over ``n_patterns`` random sign patterns of a one-ulp change of every datum
-        (control point coordinates, weights, knots, the parameter), the largest move
-        of: ``point`` (distance), ``tangent``, ``normal``, ``binormal`` (rad),
-        ``curvature``, ``torsion``, ``speed`` (absolute). ``inf`` where the quantity is
-        undefined for the data or for a perturbed copy.
+        Over ``n_patterns`` random sign patterns of a one-ulp relative change of every
+        datum the span depends on, the largest move of: ``point`` (distance),
+        ``tangent``, ``normal``, ``binormal`` (rad), ``curvature``, ``torsion``,
+        ``speed`` (absolute). ``inf`` where the quantity is undefined for the data or
+        for a perturbed copy. See :func:`reference` for what is changed.
+    point_ulp : float
+        ``|(ulp(x), ulp(y), ulp(z))|`` of the exact point: what representing the answer
+        in float64 costs at the least, however the point is computed.
     kind : str
         ``"well-posed"``, ``"in-between"`` or ``"ill-posed"`` (:func:`classify`).
     """
@@ -326,6 +329,7 @@ class Reference:
     span: int
     exact: Apparatus
     floor: dict[str, float]
+    point_ulp: float
     kind: str
 
     def as_floats(self) -> dict[str, Any]:
@@ -349,7 +353,7 @@ class Reference:
         }
 
 
-def classify(exact: Apparatus, normal_floor: float) -> str:
+def classify(exact: Apparatus, floor: dict[str, float]) -> str:
     """Well-posed, ill-posed, or in between, by how well the data fix the normal.
 
     - **ill-posed**: the curvature (or the speed) is exactly zero for the float data,
@@ -360,20 +364,28 @@ def classify(exact: Apparatus, normal_floor: float) -> str:
       the move that one such rounding causes by a small factor (about 3 at most);
       so at such a point no float evaluator can promise a normal within 1e-6 rad,
       and reporting one as valid is wrong.
-    - **well-posed**: the normal's floor is at most ``WELL_POSED_FLOOR = 1e-14`` rad.
+    - **well-posed**: the normal's floor is at most ``WELL_POSED_FLOOR = 1e-14`` rad
+      and the curvature's relative floor at most ``WELL_POSED_CURVATURE = 1e-10``.
       A backward-stable evaluator (backward error of some hundreds of ulps, the
       most a degree-20 recurrence plus the quotient rule can plausibly need) is then
       within about 1e-11 rad, ten times inside the 1e-10 rad required; and the point
       is nine orders of magnitude from the ill-posed side, so no sound validity test
-      may refuse it.
+      may refuse it. The curvature condition matters only for exactly planar data:
+      there an ulp change cannot turn the normal out of the plane, so the normal's
+      floor stays tiny even beside an inflection, where the component of C''
+      across C' is itself near the rounding of the terms that form it (1e-12 from
+      a planar inflection: curvature floor 1e-4) and no evaluator can tell signal
+      from rounding without knowing the data are planar.
     - **in-between**: the rest; an evaluator may report them or not, and what it
       reports is held to 100 times the floor.
     """
+    normal_floor = floor["normal"]
     if exact.normal is None or not np.isfinite(normal_floor):
         return "ill-posed"
     if normal_floor > ILL_POSED_FLOOR:
         return "ill-posed"
-    if normal_floor <= WELL_POSED_FLOOR:
+    kappa_floor = floor["curvature"] / float(exact.curvature)
+    if normal_floor <= WELL_POSED_FLOOR and kappa_floor <= WELL_POSED_CURVATURE:
         return "well-posed"
     return "in-between"
 
@@ -381,52 +393,61 @@ def classify(exact: Apparatus, normal_floor: float) -> str:
 def reference(curve: Any, t: float, n_patterns: int = 6, seed: int = 0) -> Reference:
     """The 60-digit apparatus of ``curve`` at ``t`` and its conditioning floors.
 
-    The perturbed copies keep the span of the unperturbed data (the same polynomial
-    piece, so at a knot the floor is that of the right-hand limit, at the end that of
-    the left-hand one). Only the data the span depends on is perturbed; the rest
-    cannot change the answer. The sign patterns come from ``numpy.random.default_rng``
-    seeded by ``seed``, the span and the bits of ``t``: the result is deterministic.
+    Each of the ``n_patterns`` perturbed copies changes, with independent random signs
+    ``s = +-1``, every datum the span ``[t_i, t_{i+1})`` depends on by one ulp
+    relative, in the span's own frame (exactly, in mp):
+
+    - control points ``b_j -> b_0 + (b_j - b_0)(1 + s u)`` per coordinate, ``b_0`` the
+      span's first control point ``b_{i-d}``;
+    - weights ``w_j -> w_j (1 + s u)``;
+    - knots ``t_j -> t_i + (t_j - t_i)(1 + s u)`` and the parameter
+      ``t -> t_i + (t - t_i)(1 + s u)``,
+
+    with ``u = 2^-52``. The frame makes the floor what it should be, a property of
+    the curve's shape: a translation of the curve or a shift of its knot vector (far
+    from the origin, knots in [1e4, 1e4 + 0.01]) does not change it. A float64
+    evaluator whose rounding is worth one ulp of these differences (which it can
+    form exactly: ``t - t_i``, ``b_j - b_0`` are exact subtractions when the terms
+    are close) meets it; one that rounds absolute coordinates does not. The cost of
+    rounding the point itself to float64 is ``point_ulp``.
+
+    The copies keep the span of the unperturbed data (the same polynomial piece, so
+    at a knot the floor is that of the right-hand limit, at the end that of the
+    left-hand one); data outside the span cannot change the answer. The signs come
+    from ``numpy.random.default_rng`` seeded by ``seed``, the span and the bits of
+    ``t``: the result is deterministic.
     """
     data = curve if isinstance(curve, CurveData) else CurveData.of(curve)
     d = data.degree
     t = float(t)
     span = find_span(data.knots, d, t)
-    kn, pts, w = _local(data, span)
+    kn_f, pts_f, w_f = _local(data, span)
+    kn = [_mpf(x) for x in kn_f]
+    pts = [[_mpf(x) for x in p] for p in pts_f]
+    w = None if w_f is None else [_mpf(x) for x in w_f]
+    tm = _mpf(t)
+    out, sizes = _derivs_local(d, span, tm, kn, pts, w)
+    exact = apparatus(out, sizes)
 
-    base_sizes: list[Any] = []
-
-    def evaluate(kn_f, pts_f, w_f, t_f):
-        mw = None if w_f is None else [_mpf(x) for x in w_f]
-        out, sizes = _derivs_local(
-            d,
-            span,
-            _mpf(t_f),
-            [_mpf(x) for x in kn_f],
-            [[_mpf(x) for x in p] for p in pts_f],
-            mw,
-            want_sizes=not base_sizes,
-        )
-        if sizes is not None:
-            base_sizes.extend(sizes)
-        return apparatus(out, base_sizes)
-
-    exact = evaluate(kn, pts, w, t)
     bits = int(np.float64(t).view(np.uint64))
     rng = np.random.default_rng([seed, span, bits & 0xFFFFFFFF, bits >> 32])
     names = ("point", "tangent", "normal", "binormal", "curvature", "torsion", "speed")
     floor = dict.fromkeys(names, 0.0)
+    ti, b0 = kn[d - 1], pts[0]  # kn holds t_{i-d+1} .. t_{i+d}
+    up, dn = 1 + _mpf(ULP), 1 - _mpf(ULP)
     for _ in range(n_patterns):
-        s_kn = rng.choice((-1, 1), len(kn))
-        s_pt = rng.choice((-1, 1), (len(pts), 3))
-        s_w = rng.choice((-1, 1), len(pts))
-        s_t = int(rng.choice((-1, 1)))
-        kn_p = [_nudge(x, int(s)) for x, s in zip(kn, s_kn, strict=True)]
+        s_kn = rng.integers(0, 2, len(kn))
+        s_pt = rng.integers(0, 2, (len(pts), 3))
+        s_w = rng.integers(0, 2, len(pts))
+        s_t = int(rng.integers(0, 2))
+        kn_p = [ti + (k - ti) * (up if s else dn) for k, s in zip(kn, s_kn, strict=True)]
         pts_p = [
-            tuple(_nudge(x, int(s)) for x, s in zip(p, sp, strict=True))
+            [o + (x - o) * (up if s else dn) for x, o, s in zip(p, b0, sp, strict=True)]
             for p, sp in zip(pts, s_pt, strict=True)
         ]
-        w_p = None if w is None else [_nudge(x, int(s)) for x, s in zip(w, s_w, strict=True)]
-        pert = evaluate(kn_p, pts_p, w_p, _nudge(t, s_t))
+        w_p = None if w is None else [x * (up if s else dn) for x, s in zip(w, s_w, strict=True)]
+        t_p = ti + (tm - ti) * (up if s_t else dn)
+        pert = apparatus(_derivs_local(d, span, t_p, kn_p, pts_p, w_p, want_sizes=False)[0], sizes)
         moves = {
             "point": _norm([a - b for a, b in zip(pert.point, exact.point, strict=True)]),
             "tangent": _angle(pert.tangent, exact.tangent),
@@ -442,4 +463,5 @@ def reference(curve: Any, t: float, n_patterns: int = 6, seed: int = 0) -> Refer
             fv = float(v)
             if not fv <= floor[k]:  # NaN counts as undefined, hence infinite
                 floor[k] = fv if fv == fv else float("inf")
-    return Reference(t, span, exact, floor, classify(exact, floor["normal"]))
+    point_ulp = float(np.linalg.norm(np.spacing(np.abs([float(x) for x in exact.point]))))
+    return Reference(t, span, exact, floor, point_ulp, classify(exact, floor))
