@@ -285,6 +285,8 @@ def _family_straight() -> list[Case]:
         w = _weights(rng, n1, 1.5) if j % 2 else None
         c = BSplineCurve(d, knots, pts, w)
         out.append(Case("straight", f"d{d}-{j}", c, _domain_params(c, rng, 5)))
+    line = BSplineCurve(3, [0, 0, 0, 0, 1, 1, 1, 1], [[0, 0, 0], [1, 2, 3], [2, 4, 6], [3, 6, 9]])
+    out.append(Case("straight", "d3-(1,2,3)", line, (0.0, 0.1, 0.25, 0.5, 0.75, 1.0)))
     # a straight span inside a curve: control points i-d..i collinear
     for j in range(10):
         d = int(rng.integers(2, 7))

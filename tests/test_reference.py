@@ -40,7 +40,7 @@ from functools import cache
 import numpy as np
 import pytest
 
-from cadbertrand import frenet
+from cadbertrand import BSplineCurve, frenet
 
 from . import corpus, mpref, naive
 from .conftest import occ_apparatus
@@ -221,6 +221,27 @@ def _analytic_twisted_cubic(t):
     return kappa, 1 / (3 * (t**4 + t**2 + 1))
 
 
+def test_reference_span_convention():
+    """An interior knot takes the span on its right, the domain's end the last
+    non-empty span on its left; unclamped: the domain is [t_d, t_{m-d}]."""
+    knots = (0.0, 0.0, 0.0, 0.5, 0.5, 1.0, 1.0, 1.0)  # degree 2
+    assert mpref.find_span(knots, 2, 0.0) == 2
+    assert mpref.find_span(knots, 2, 0.5) == 4
+    assert mpref.find_span(knots, 2, float(np.nextafter(0.5, 0))) == 2
+    assert mpref.find_span(knots, 2, 1.0) == 4
+    unclamped = (-2.0, -1.0, 0.0, 1.0, 2.0, 3.0, 4.0)  # degree 2, domain [0, 2]
+    assert mpref.find_span(unclamped, 2, 0.0) == 2
+    assert mpref.find_span(unclamped, 2, 2.0) == 3
+    with pytest.raises(ValueError):
+        mpref.find_span(unclamped, 2, 2.5)
+    # a C0 corner (multiplicity d): right-hand and left-hand tangents differ
+    c = BSplineCurve(2, knots, [[0, 0, 0], [1, 0, 0], [1, 0, 0], [1, 1, 0], [1, 1, 1]])
+    right = mpref.reference(c, 0.5).exact.tangent
+    left = mpref.reference(c, float(np.nextafter(0.5, 0))).exact.tangent
+    assert [float(x) for x in right] == [0.0, 1.0, 0.0]
+    assert abs(float(left[0]) - 1.0) < 1e-12
+
+
 def test_reference_twisted_cubic_closed_form():
     """60-digit agreement with the closed form; the scaled copy (knots [2, 6]) has its
     derivatives divided by 4, 16, 64: curvature and torsion unchanged."""
@@ -329,8 +350,9 @@ def test_reference_is_converged_at_60_digits():
     normal, binormal to 1e-30 rad, curvature and torsion to 1e-30 relative; and the
     classification does not move."""
     fams = ("far", "shifted-knots", "tiny-knots", "near-inflection", "high-degree")
-    picks = [c for c in corpus.build() if c.family in fams][::3]
-    refs60 = [[mpref.reference(c.curve, t) for t in c.params[:3]] for c in picks]
+    chosen = [i for i, c in enumerate(corpus.build()) if c.family in fams][::3]
+    picks = [corpus.build()[i] for i in chosen]
+    refs60 = [_references()[i][:3] for i in chosen]
     old = mpref.MP.dps
     try:
         mpref.MP.dps = 90
@@ -560,14 +582,21 @@ def test_where_occt_disagrees(capsys):
         miss = well & ~(err[q] <= tol[q])
         totals[q] = int(miss.sum())
         per = Counter(fam[miss])
-        worst = np.nanmax(np.where(well, err[q], np.nan))
+        at = int(np.nanargmax(np.where(well, np.nan_to_num(err[q], nan=np.inf), -1.0)))
+        worst_case = cases[ref["case"][at]]
+        where = f"{worst_case.family}/{worst_case.name} t={ref['t'][at]:.6g}"
         lines.append(
-            f"  {q:9s} {totals[q]:5d}  worst {worst:.2e}  "
+            f"  {q:9s} {totals[q]:5d}  worst {err[q][at]:.2e} ({where})  "
             + ", ".join(f"{f} {n}" for f, n in per.most_common())
         )
     # where OCCT has no answer at all, or one with the wrong sign of the torsion
     no_answer = well & ~np.isfinite(oc["normal"]).all(1)
     sign = well & (np.sign(oc["torsion"]) != np.sign(tau)) & (np.abs(tau) > 1e-6 * kt)
+    for i in np.flatnonzero(sign):
+        lines.append(
+            f"    wrong sign: {cases[ref['case'][i]].family}/{cases[ref['case'][i]].name} "
+            f"t={ref['t'][i]:.6g}: OCCT {oc['torsion'][i]:.4g}, exact {tau[i]:.4g}"
+        )
     lines.append(
         f"  no normal from OCCT: {int(no_answer.sum())}; torsion of the wrong sign: "
         f"{int(sign.sum())} ({', '.join(sorted(set(fam[sign])))})"
