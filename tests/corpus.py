@@ -52,6 +52,9 @@ FAMILIES: dict[str, str] = {
     "helix": "interpolated and least-squares helices, degrees 3..12, knots of "
     "multiplicity up to 11: the twisted curves users draw",
     "twisted-cubic": "the cubic (3t, 3t^2, t^3) with closed-form curvature and torsion",
+    "extreme": "coordinates near 1e77 and 1e-100, knots near 1e300, domains of length "
+    "1e-60: curvature and torsion scale exactly; an evaluator may refuse these curves "
+    "with a message, never answer with NaN, inf or zero vectors",
     "random-mix": "everything at once: degree, weights, size, offset, knots drawn at random",
 }
 
@@ -482,6 +485,29 @@ def _family_helix() -> list[Case]:
     return out
 
 
+def _family_extreme() -> list[Case]:
+    rng = np.random.default_rng(116)
+    out = []
+    for j, (size, lo, length) in enumerate(
+        [
+            (1e77, 0.0, 1.0),
+            (1e-100, 0.0, 1.0),
+            (1.0, 1e300, 1e295),
+            (1.0, 0.0, 1e-60),
+            (1e77, 1e300, 1e295),
+            (1e-100, 0.0, 1e-60),
+            (1e30, -1e200, 1e190),
+            (1e-30, 1.0, 1e-12),
+        ]
+    ):
+        d = int(rng.integers(2, 7))
+        c = _random_curve(
+            rng, d, j % 2 == 1, n_inner=2, size=size, lo=lo, hi=lo + length, spread=1.0
+        )
+        out.append(Case("extreme", f"s{size:g}-k{lo:g}+{length:g}", c, _domain_params(c, rng, 5)))
+    return out
+
+
 def _family_twisted_cubic() -> list[Case]:
     pts = [[0, 0, 0], [1, 0, 0], [2, 1, 0], [3, 3, 1]]
     return [
@@ -561,6 +587,7 @@ def build() -> tuple[Case, ...]:
         _family_coincident,
         _family_helix,
         _family_twisted_cubic,
+        _family_extreme,
         _family_random_mix,
     ):
         cases.extend(make())

@@ -41,6 +41,7 @@ import numpy as np
 import pytest
 
 from cadbertrand import BSplineCurve, frenet
+from cadbertrand.errors import CadBertrandError
 
 from . import corpus, mpref, naive
 from .conftest import occ_apparatus
@@ -99,22 +100,31 @@ def _table() -> dict[str, np.ndarray]:
 
 @cache
 def _evaluate(method: str) -> dict[str, np.ndarray]:
-    """cadbertrand's answers at every corpus point, stacked like :func:`_table`."""
+    """cadbertrand's answers at every corpus point, stacked like :func:`_table`.
+
+    ``refused`` marks the points of a curve that ``frenet`` refused with a
+    :class:`CadBertrandError`; that is allowed in the extreme family only (the
+    issue: evaluate such curves scaled, or refuse them with a message).
+    """
     parts: dict[str, list] = defaultdict(list)
+    fields = ("point", "tangent", "normal", "binormal", "curvature", "torsion")
     with np.errstate(all="ignore"):
         for case in corpus.build():
-            f = frenet(case.curve, np.array(case.params), method=method)
-            for q in (
-                "point",
-                "tangent",
-                "normal",
-                "binormal",
-                "curvature",
-                "torsion",
-                "valid",
-                "regular",
-            ):
+            m = len(case.params)
+            try:
+                f = frenet(case.curve, np.array(case.params), method=method)
+            except CadBertrandError:
+                if case.family != "extreme":
+                    raise
+                for q in fields:
+                    parts[q].append(np.full((m, 3) if q in fields[:4] else m, np.nan))
+                parts["valid"].append(np.zeros(m, bool))
+                parts["regular"].append(np.zeros(m, bool))
+                parts["refused"].append(np.ones(m, bool))
+                continue
+            for q in (*fields, "valid", "regular"):
                 parts[q].append(np.asarray(getattr(f, q)))
+            parts["refused"].append(np.zeros(m, bool))
     return {k: np.concatenate(v) for k, v in parts.items()}
 
 
@@ -167,15 +177,17 @@ def _assessed(method: str, quantity: str) -> np.ndarray:
 
     The point everywhere; the tangent wherever the speed is well-conditioned; the
     normal, binormal, curvature and torsion at well-posed points, and at in-between
-    points the evaluator reports as valid.
+    points the evaluator reports as valid. Never on a curve refused as a whole (see
+    :func:`_evaluate`).
     """
     ref, ev = _table(), _evaluate(method)
     kind = ref["kind"]
+    answered = ~ev["refused"]
     if quantity == "point":
-        return np.ones(kind.size, bool)
+        return answered
     if quantity == "tangent":
-        return ~ref["zero_speed"] & (ref["floor_tangent"] <= mpref.ILL_POSED_FLOOR)
-    return (kind == "well-posed") | ((kind == "in-between") & ev["valid"])
+        return answered & ~ref["zero_speed"] & (ref["floor_tangent"] <= mpref.ILL_POSED_FLOOR)
+    return answered & ((kind == "well-posed") | ((kind == "in-between") & ev["valid"]))
 
 
 def _report(rows: np.ndarray, values: dict[str, np.ndarray], n: int = 12) -> str:
@@ -423,7 +435,9 @@ def test_accuracy(method, quantity):
 @pytest.mark.parametrize("method", METHODS)
 def test_well_posed_points_are_valid(method):
     ref, ev = _table(), _evaluate(method)
-    rows = np.flatnonzero((ref["kind"] == "well-posed") & ~(ev["valid"] & ev["regular"]))
+    rows = np.flatnonzero(
+        (ref["kind"] == "well-posed") & ~ev["refused"] & ~(ev["valid"] & ev["regular"])
+    )
     assert rows.size == 0, f"{method}: {rows.size} well-posed points refused:\n" + _report(
         rows, {"floor_N": ref["floor_normal"], "kappa": ref["curvature"]}
     )
