@@ -5,7 +5,7 @@ and is itself checked here: against closed forms (a twisted cubic, exact rationa
 circles, an analytic helix), against OpenCascade's ``D0..D3`` on ordinary curves, against
 the naive Cox-de Boor evaluator of :mod:`tests.naive`, and against itself at 90 digits.
 
-The corpus (:mod:`tests.corpus`) holds 357 curves and 3,668 parameters. At every point
+The corpus (:mod:`tests.corpus`) holds 366 curves and 3,746 parameters. At every point
 the reference gives the exact apparatus of the float data and its *conditioning floor*:
 how far a one-ulp relative change of the data (control points, weights, knots and the
 parameter, each in the frame of its span, so that translating the curve or shifting its
@@ -586,34 +586,42 @@ def test_where_occt_disagrees(capsys):
             "torsion": np.abs(oc["torsion"] - tau) / kt,
         }
     tol = _errors("derivatives")["tol"]
-    well = ref["kind"] == "well-posed"
+    well_all = ref["kind"] == "well-posed"
+    extreme = fam == "extreme"
+    well = well_all & ~extreme
     lines = [
-        f"OCCT vs the 60-digit reference at {well.sum()} well-posed points "
-        "(count over tolerance / worst error):"
+        f"OCCT vs the 60-digit reference at {well.sum()} well-posed points outside the "
+        "extreme family (count over our tolerance, worst error and where, count per family):"
     ]
-    totals = {}
     for q in QUANTITIES:
         miss = well & ~(err[q] <= tol[q])
-        totals[q] = int(miss.sum())
         per = Counter(fam[miss])
-        at = int(np.nanargmax(np.where(well, np.nan_to_num(err[q], nan=np.inf), -1.0)))
+        at = int(np.argmax(np.where(well, np.nan_to_num(err[q], nan=np.inf), -1.0)))
         worst_case = cases[ref["case"][at]]
         where = f"{worst_case.family}/{worst_case.name} t={ref['t'][at]:.6g}"
         lines.append(
-            f"  {q:9s} {totals[q]:5d}  worst {err[q][at]:.2e} ({where})  "
+            f"  {q:9s} {int(miss.sum()):5d}  worst {err[q][at]:.2e} ({where})  "
             + ", ".join(f"{f} {n}" for f, n in per.most_common())
         )
-    # where OCCT has no answer at all, or one with the wrong sign of the torsion
+    # where OCCT has no answer at all, or a torsion of the wrong sign
     no_answer = well & ~np.isfinite(oc["normal"]).all(1)
     sign = well & (np.sign(oc["torsion"]) != np.sign(tau)) & (np.abs(tau) > 1e-6 * kt)
-    for i in np.flatnonzero(sign):
-        lines.append(
-            f"    wrong sign: {cases[ref['case'][i]].family}/{cases[ref['case'][i]].name} "
-            f"t={ref['t'][i]:.6g}: OCCT {oc['torsion'][i]:.4g}, exact {tau[i]:.4g}"
-        )
     lines.append(
         f"  no normal from OCCT: {int(no_answer.sum())}; torsion of the wrong sign: "
-        f"{int(sign.sum())} ({', '.join(sorted(set(fam[sign])))})"
+        f"{int(sign.sum())}"
+    )
+    for i in np.flatnonzero(sign)[:8]:
+        lines.append(
+            f"    {cases[ref['case'][i]].family}/{cases[ref['case'][i]].name} "
+            f"(degree {cases[ref['case'][i]].curve.degree}) t={ref['t'][i]:.6g}: "
+            f"OCCT {oc['torsion'][i]:.4g}, exact {tau[i]:.4g}"
+        )
+    ext = well_all & extreme
+    bad_ext = {q: int(np.sum(ext & ~(err[q] <= tol[q]))) for q in QUANTITIES}
+    lines.append(
+        f"  extreme family, {int(ext.sum())} well-posed points, over tolerance or no "
+        f"answer (torsion formed here from OCCT's D1..D3 in float64): "
+        + ", ".join(f"{q} {n}" for q, n in bad_ext.items())
     )
     with capsys.disabled():
         print("\n" + "\n".join(lines))
