@@ -390,7 +390,9 @@ def classify(exact: Apparatus, floor: dict[str, float]) -> str:
     return "in-between"
 
 
-def reference(curve: Any, t: float, n_patterns: int = 6, seed: int = 0) -> Reference:
+def reference(
+    curve: Any, t: float, n_patterns: int = 6, seed: int = 0, frame: str = "span"
+) -> Reference:
     """The 60-digit apparatus of ``curve`` at ``t`` and its conditioning floors.
 
     Each of the ``n_patterns`` perturbed copies changes, with independent random signs
@@ -403,7 +405,12 @@ def reference(curve: Any, t: float, n_patterns: int = 6, seed: int = 0) -> Refer
     - knots ``t_j -> t_i + (t_j - t_i)(1 + s u)`` and the parameter
       ``t -> t_i + (t - t_i)(1 + s u)``,
 
-    with ``u = 2^-52``. The frame makes the floor what it should be, a property of
+    with ``u = 2^-52``. ``frame="origin"`` takes ``b_0 = 0`` and ``t_i = 0`` instead:
+    a one-ulp change of the absolute float values, which also counts how many digits
+    the representation of a distant curve or a shifted knot vector leaves (it makes
+    the floor of a size-10 curve at distance 1e5 about 1e-12 rather than 1e-16).
+
+    The span's frame (the default) makes the floor what it should be, a property of
     the curve's shape: a translation of the curve or a shift of its knot vector (far
     from the origin, knots in [1e4, 1e4 + 0.01]) does not change it. A float64
     evaluator whose rounding is worth one ulp of these differences (which it can
@@ -433,7 +440,12 @@ def reference(curve: Any, t: float, n_patterns: int = 6, seed: int = 0) -> Refer
     rng = np.random.default_rng([seed, span, bits & 0xFFFFFFFF, bits >> 32])
     names = ("point", "tangent", "normal", "binormal", "curvature", "torsion", "speed")
     floor = dict.fromkeys(names, 0.0)
-    ti, b0 = kn[d - 1], pts[0]  # kn holds t_{i-d+1} .. t_{i+d}
+    if frame == "span":
+        ti, b0 = kn[d - 1], pts[0]  # kn holds t_{i-d+1} .. t_{i+d}
+    elif frame == "origin":
+        ti, b0 = _ZERO, [_ZERO] * 3
+    else:
+        raise ValueError(f"frame must be 'span' or 'origin', got {frame!r}")
     up, dn = 1 + _mpf(ULP), 1 - _mpf(ULP)
     for _ in range(n_patterns):
         s_kn = rng.integers(0, 2, len(kn))
