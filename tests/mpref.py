@@ -17,8 +17,9 @@ Written independently of cadbertrand's evaluator: it reads only a curve's data
 - The apparatus from ``C', C'', C'''``: ``T = C'/|C'|``, ``B = C' x C'' / |C' x C''|``,
   ``N = B x T``, ``kappa = |C' x C''| / |C'|^3``, ``tau = det(C', C'', C''') / |C' x C''|^2``.
 
-:func:`reference` adds the *conditioning floor*: how far a one-ulp change of the float
-data moves each quantity, and a classification of the point (see :func:`classify`).
+:func:`reference` adds the *conditioning floor*: how far a one-ulp relative change of
+the data (control points, weights, knots and the parameter, in the frame of the span)
+moves each quantity, and a classification of the point (see :func:`classify`).
 """
 
 from __future__ import annotations
