@@ -485,7 +485,7 @@ def test_valid_frames_are_finite_orthonormal(method):
     T, N, B = ev["tangent"], ev["normal"], ev["binormal"]
     with np.errstate(all="ignore"):
         unit = np.fmax(_off_unit(N), _off_unit(B))
-        ortho = np.nanmax(
+        ortho = np.fmax.reduce(
             np.stack(
                 [
                     np.abs(np.einsum("ij,ij->i", T, N)),
@@ -540,7 +540,8 @@ def _occt() -> dict[str, np.ndarray]:
         g = to_occ(case.curve)
         for t in case.params:
             try:
-                o = occ_apparatus(g, t)
+                with np.errstate(all="ignore"):  # the torsion formed from D1..D3
+                    o = occ_apparatus(g, t)
             except Exception:  # OCCT's own types: LProp_NotDefined, Standard_Failure, ..
                 o = {
                     "point": nan3,
