@@ -632,3 +632,45 @@ def test_where_occt_disagrees(capsys):
         assert rows.size == 0, f"OCCT {q} on ordinary curves:\n" + _report(
             rows, {"err": err[q], "tol": tol[q]}
         )
+
+
+# -- the figures, for the README: python -m tests.test_reference -------------------------
+def _figures() -> list[str]:
+    """Worst errors at well-posed points, per method and quantity, integral and rational
+    curves apart; and the validity counts."""
+    ref = _table()
+    cases = corpus.build()
+    rational = np.array([cases[i].curve.is_rational for i in ref["case"]])
+    kind = ref["kind"]
+    well = kind == "well-posed"
+    lines = [
+        f"{len(cases)} curves, {kind.size} points: "
+        + ", ".join(f"{k} {n}" for k, n in sorted(Counter(kind).items()))
+    ]
+    for m in METHODS:
+        e, ev = _errors(m), _evaluate(m)
+        lines.append(
+            f"{m}: well-posed refused {int(np.sum(well & ~ev['valid']))}, ill-posed valid "
+            f"{int(np.sum((kind == 'ill-posed') & ev['valid']))}, in-between valid "
+            f"{int(np.sum((kind == 'in-between') & ev['valid']))} of "
+            f"{int(np.sum(kind == 'in-between'))}"
+        )
+        for q in QUANTITIES:
+            err = np.nan_to_num(e["err"][q], nan=np.inf)
+            worst = [np.max(err[well & (rational == r)], initial=0.0) for r in (False, True)]
+            rows = _assessed(m, q) & (ev["valid"] | (q in ("point", "tangent")))
+            ratio = np.max(np.nan_to_num(e["err"][q] / e["tol"][q], nan=np.inf)[rows])
+            lines.append(
+                f"  {q:9s} worst at well-posed points: integral {worst[0]:.2e}, rational "
+                f"{worst[1]:.2e}; worst error / tolerance where held: {ratio:.3g}"
+            )
+        valid_n = np.nan_to_num(e["err"]["normal"], nan=np.inf)[ev["valid"]]
+        lines.append(f"  largest normal error where valid: {np.max(valid_n, initial=0.0):.2e}")
+    return lines
+
+
+if __name__ == "__main__":
+    import cadbertrand
+
+    print(f"cadbertrand from {cadbertrand.__file__}")
+    print("\n".join(_figures()))
