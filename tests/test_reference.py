@@ -636,8 +636,9 @@ def test_where_occt_disagrees(capsys):
 
 # -- the figures, for the README: python -m tests.test_reference -------------------------
 def _figures() -> list[str]:
-    """Worst errors at well-posed points, per method and quantity, integral and rational
-    curves apart; and the validity counts."""
+    """Worst errors at the well-posed points answered (valid, for the normal, binormal,
+    curvature and torsion), per method and quantity, integral and rational curves apart;
+    and the validity counts."""
     ref = _table()
     cases = corpus.build()
     rational = np.array([cases[i].curve.is_rational for i in ref["case"]])
@@ -657,9 +658,11 @@ def _figures() -> list[str]:
         )
         for q in QUANTITIES:
             err = np.nan_to_num(e["err"][q], nan=np.inf)
-            worst = [np.max(err[well & (rational == r)], initial=0.0) for r in (False, True)]
+            answered = well & (ev["valid"] | (q in ("point", "tangent")))
+            worst = [np.max(err[answered & (rational == r)], initial=0.0) for r in (False, True)]
             rows = _assessed(m, q) & (ev["valid"] | (q in ("point", "tangent")))
-            ratio = np.max(np.nan_to_num(e["err"][q] / e["tol"][q], nan=np.inf)[rows])
+            with np.errstate(all="ignore"):
+                ratio = np.max(np.nan_to_num(e["err"][q] / e["tol"][q], nan=np.inf)[rows])
             lines.append(
                 f"  {q:9s} worst at well-posed points: integral {worst[0]:.2e}, rational "
                 f"{worst[1]:.2e}; worst error / tolerance where held: {ratio:.3g}"
