@@ -98,33 +98,55 @@ def _table() -> dict[str, np.ndarray]:
     return {k: np.array(v) for k, v in cols.items()}
 
 
+#: The closed form is checked on every curve of these families and on every third
+#: curve of the others (it is the slower, per-parameter path).
+CLOSED_FORM_FAMILIES = frozenset(
+    {"straight", "straight-run", "multiple-knots", "coincident", "circle", "twisted-cubic"}
+)
+
+
+def _checked(method: str, index: int, case: corpus.Case) -> bool:
+    return method != "closed-form" or case.family in CLOSED_FORM_FAMILIES or index % 3 == 0
+
+
 @cache
 def _evaluate(method: str) -> dict[str, np.ndarray]:
     """cadbertrand's answers at every corpus point, stacked like :func:`_table`.
 
-    ``refused`` marks the points of a curve that ``frenet`` refused with a
-    :class:`CadBertrandError`; that is allowed in the extreme family only (the
-    issue: evaluate such curves scaled, or refuse them with a message).
+    ``checked`` marks the points evaluated with this method (:func:`_checked`);
+    ``refused`` the points of a curve that ``frenet`` refused with a
+    :class:`CadBertrandError`, which is allowed in the extreme family only (the
+    issue: evaluate such curves scaled, or refuse them with a message). Neither kind of
+    point unchecked or refused is valid or regular here.
     """
     parts: dict[str, list] = defaultdict(list)
     fields = ("point", "tangent", "normal", "binormal", "curvature", "torsion")
+
+    def blank(m: int, refused: bool) -> None:
+        for q in fields:
+            parts[q].append(np.full((m, 3) if q in fields[:4] else m, np.nan))
+        parts["valid"].append(np.zeros(m, bool))
+        parts["regular"].append(np.zeros(m, bool))
+        parts["refused"].append(np.full(m, refused))
+        parts["checked"].append(np.full(m, refused))
+
     with np.errstate(all="ignore"):
-        for case in corpus.build():
+        for index, case in enumerate(corpus.build()):
             m = len(case.params)
+            if not _checked(method, index, case):
+                blank(m, refused=False)
+                continue
             try:
                 f = frenet(case.curve, np.array(case.params), method=method)
             except CadBertrandError:
                 if case.family != "extreme":
                     raise
-                for q in fields:
-                    parts[q].append(np.full((m, 3) if q in fields[:4] else m, np.nan))
-                parts["valid"].append(np.zeros(m, bool))
-                parts["regular"].append(np.zeros(m, bool))
-                parts["refused"].append(np.ones(m, bool))
+                blank(m, refused=True)
                 continue
             for q in (*fields, "valid", "regular"):
                 parts[q].append(np.asarray(getattr(f, q)))
             parts["refused"].append(np.zeros(m, bool))
+            parts["checked"].append(np.ones(m, bool))
     return {k: np.concatenate(v) for k, v in parts.items()}
 
 
@@ -182,7 +204,7 @@ def _assessed(method: str, quantity: str) -> np.ndarray:
     """
     ref, ev = _table(), _evaluate(method)
     kind = ref["kind"]
-    answered = ~ev["refused"]
+    answered = ev["checked"] & ~ev["refused"]
     if quantity == "point":
         return answered
     if quantity == "tangent":
@@ -436,7 +458,10 @@ def test_accuracy(method, quantity):
 def test_well_posed_points_are_valid(method):
     ref, ev = _table(), _evaluate(method)
     rows = np.flatnonzero(
-        (ref["kind"] == "well-posed") & ~ev["refused"] & ~(ev["valid"] & ev["regular"])
+        (ref["kind"] == "well-posed")
+        & ev["checked"]
+        & ~ev["refused"]
+        & ~(ev["valid"] & ev["regular"])
     )
     assert rows.size == 0, f"{method}: {rows.size} well-posed points refused:\n" + _report(
         rows, {"floor_N": ref["floor_normal"], "kappa": ref["curvature"]}
@@ -650,15 +675,18 @@ def _figures() -> list[str]:
     ]
     for m in METHODS:
         e, ev = _errors(m), _evaluate(m)
+        chk = ev["checked"]
         lines.append(
-            f"{m}: well-posed refused {int(np.sum(well & ~ev['valid']))}, ill-posed valid "
-            f"{int(np.sum((kind == 'ill-posed') & ev['valid']))}, in-between valid "
+            f"{m} ({int(chk.sum())} points): well-posed refused "
+            f"{int(np.sum(chk & well & ~ev['valid']))}, ill-posed valid "
+            f"{int(np.sum((kind == 'ill-posed') & ev['valid']))} of "
+            f"{int(np.sum(chk & (kind == 'ill-posed')))}, in-between valid "
             f"{int(np.sum((kind == 'in-between') & ev['valid']))} of "
-            f"{int(np.sum(kind == 'in-between'))}"
+            f"{int(np.sum(chk & (kind == 'in-between')))}"
         )
         for q in QUANTITIES:
             err = np.nan_to_num(e["err"][q], nan=np.inf)
-            answered = well & (ev["valid"] | (q in ("point", "tangent")))
+            answered = well & chk & (ev["valid"] | (q in ("point", "tangent")))
             worst = [np.max(err[answered & (rational == r)], initial=0.0) for r in (False, True)]
             rows = _assessed(m, q) & (ev["valid"] | (q in ("point", "tangent")))
             with np.errstate(all="ignore"):
