@@ -358,13 +358,19 @@ def classify(exact: Apparatus, floor: dict[str, float]) -> str:
     """Well-posed, ill-posed, or in between, by how well the data fix the normal.
 
     - **ill-posed**: the curvature (or the speed) is exactly zero for the float data,
-      or a one-ulp change of the data moves the normal by more than
-      ``ILL_POSED_FLOOR = 1e-5`` rad. A float64 evaluator commits at its first
-      operations (``t - t_i``, the products ``N_j w_j b_j``) roundings worth half an
-      ulp of the data, and the maximum over a few random sign patterns overestimates
-      the move that one such rounding causes by a small factor (about 3 at most);
-      so at such a point no float evaluator can promise a normal within 1e-6 rad,
-      and reporting one as valid is wrong.
+      or a one-ulp relative change of the data (in the span's frame, see
+      :func:`reference`) moves the normal by more than ``ILL_POSED_FLOOR = 1e-5``
+      rad. A float64 evaluator rounds at its very first operations (the basis
+      recurrence's quotients of ``t - t_j`` by knot spans, the products
+      ``N_j w_j (b_j - b_0)``), each rounding a relative change of half an ulp of one
+      of these data; the maximum over a few random sign patterns overestimates the
+      move that such roundings cause by a small factor (about 3 at most). So at such
+      a point no float evaluator can promise a normal within 1e-6 rad, and
+      reporting one as valid is wrong. (Measured on the corpus: with the floor taken
+      on the absolute values instead, ``frame="origin"``, points with knots near 1e4
+      or 1e300 come out ill-posed where an evaluator that subtracts ``t - t_i``
+      exactly has the normal to 5e-16: that floor measures the representation, not
+      what any evaluator must lose.)
     - **well-posed**: the normal's floor is at most ``WELL_POSED_FLOOR = 1e-14`` rad
       and the curvature's relative floor at most ``WELL_POSED_CURVATURE = 1e-10``.
       A backward-stable evaluator (backward error of some hundreds of ulps, the
