@@ -333,6 +333,59 @@ def test_reference_helix_from_analytic_derivatives():
         assert abs(e.speed - M.sqrt(a * a + b * b)) <= M.mpf("1e-58")
 
 
+def test_reference_derivatives_match_finite_differences():
+    """C', C'', C''' of A2.3 and the quotient rule against central differences of the
+    value alone (order 0 of A2.3 and one division) on the same polynomial piece, both
+    at 120 digits with steps of 1e-25 (1e-20 for C''') of the span: to 1e-25 of each
+    derivative's size on rational curves of degree 2..20 with weights up to 1e6 apart
+    (truncation ~ (h / the scale on which the curve varies)^2, cancellation leaves 45
+    and more digits). This checks the derivative formulas, not only their float
+    shadows."""
+    M = mpref.MP
+    fams = ("rational", "high-degree", "far", "multiple-knots", "unclamped")
+    worst = 0.0
+    n = 0
+    old = M.dps
+    try:
+        M.dps = 120
+        stencils = (
+            (1, M.mpf("1e-25"), ((1, 1), (-1, -1)), 2),
+            (2, M.mpf("1e-25"), ((1, 1), (0, -2), (-1, 1)), 1),
+            (3, M.mpf("1e-20"), ((2, 1), (1, -2), (-1, 2), (-2, -1)), 2),
+        )
+        for case in [c for c in corpus.build() if c.family in fams][::2]:
+            data = mpref.CurveData.of(case.curve)
+            d = data.degree
+            for t in case.params[:: max(1, len(case.params) // 3)]:
+                span = mpref.find_span(data.knots, d, t)
+                kn_f, pts_f, w_f = mpref._local(data, span)
+                kn = [M.mpf(x) for x in kn_f]
+                pts = [[M.mpf(x) for x in p] for p in pts_f]
+                w = None if w_f is None else [M.mpf(x) for x in w_f]
+                length = kn[d] - kn[d - 1]  # the span's own length, t_{i+1} - t_i
+                exact = mpref.derivatives(data, t)
+                tm = M.mpf(t)
+                for k, h, stencil, factor in stencils:
+                    hh = h * length
+                    vals = {
+                        j: mpref._derivs_local(d, span, tm + j * hh, kn, pts, w, False)[0][0]
+                        for j, _ in stencil
+                    }
+                    fd = [
+                        M.fsum(c * vals[j][i] for j, c in stencil) / (factor * hh**k)
+                        for i in range(3)
+                    ]
+                    scale = mpref._norm(exact[k])
+                    if scale > 0:
+                        diff = mpref._norm([a - b for a, b in zip(fd, exact[k], strict=True)])
+                        worst = max(worst, float(diff / scale))
+                n += 1
+    finally:
+        M.dps = old
+    assert n >= 60
+    assert worst <= 1e-25, worst
+
+
 def test_reference_matches_naive_evaluator():
     """The naive recursive Cox-de Boor evaluator (float) agrees with the reference's
     derivatives to 1e-11 of the terms' size (a float evaluator of degree <= 6 on
