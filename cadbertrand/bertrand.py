@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, find_spans, leading_points_matrix
+from .checks import guarded, require_curve
 from .curve import BSplineCurve
 from .errors import CurveError, DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -80,6 +81,7 @@ def _through_points(through: ArrayLike | None, count: int) -> NDArray[np.float64
     return p
 
 
+@guarded
 def pair_at(
     curve: BSplineCurve,
     at: At | Sequence[At],
@@ -133,6 +135,11 @@ def pair_at(
         values, a template of other degree or knots, or contacts too close to be
         met together.
     """
+    require_curve(curve)
+    if template is not None:
+        require_curve(template, "template")
+    if at is None:
+        raise ParameterError("give at least one contact parameter")
     if curve.degree < 2:
         raise DegenerateGeometryError(
             f"a Bertrand pair at a point needs degree >= 2 (the curve has degree {curve.degree})"

@@ -16,8 +16,9 @@ from math import comb
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .checks import count, guarded, number, require_curve
 from .curve import BSplineCurve
-from .errors import ParameterError
+from .errors import CurveError, ParameterError
 
 __all__ = [
     "check_parameters",
@@ -39,6 +40,7 @@ __all__ = [
 _BLOCK = 16384
 
 
+@guarded
 def check_parameters(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
     """Return ``t`` as a 1-D float array after checking it lies in the domain.
 
@@ -47,6 +49,7 @@ def check_parameters(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
     ParameterError
         If a parameter is not a finite number or lies outside ``curve.domain``.
     """
+    require_curve(curve)
     try:
         u = np.atleast_1d(np.asarray(t, dtype=np.float64))
     except (TypeError, ValueError):
@@ -225,6 +228,7 @@ def component_derivatives(
     return out
 
 
+@guarded
 def derivatives(curve: BSplineCurve, t: ArrayLike, order: int = 3) -> NDArray[np.float64]:
     """Point and derivatives ``C, C', .., C^(order)`` at ``t``.
 
@@ -245,6 +249,8 @@ def derivatives(curve: BSplineCurve, t: ArrayLike, order: int = 3) -> NDArray[np
     -------
     (order + 1, 3) float for a scalar ``t``, (order + 1, m, 3) float for an array.
     """
+    require_curve(curve)
+    order = count(order, "order", 0, 64)
     if order < 0:
         raise ValueError(f"order must be >= 0, got {order}")
     scalar = np.ndim(t) == 0
@@ -253,11 +259,14 @@ def derivatives(curve: BSplineCurve, t: ArrayLike, order: int = 3) -> NDArray[np
     return out[:, 0] if scalar else out
 
 
+@guarded
 def evaluate(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
     """Points on the curve: (3,) float for a scalar ``t``, (m, 3) float for an array."""
+    require_curve(curve)
     return derivatives(curve, t, 0)[0]
 
 
+@guarded
 def derivative_curve(curve: BSplineCurve) -> BSplineCurve:
     """The first derivative as a B-spline of degree ``d - 1`` (proof of seed Thm 3.1).
 
@@ -265,16 +274,17 @@ def derivative_curve(curve: BSplineCurve) -> BSplineCurve:
     rational curve is not a B-spline of the same kind, a degree-0 curve is outside
     the model, and at a knot of multiplicity ``d`` the derivative jumps.
     """
+    require_curve(curve)
     if curve.is_rational:
-        raise ValueError("the derivative of a rational curve is not a B-spline curve")
+        raise CurveError("the derivative of a rational curve is not a B-spline curve")
     if curve.degree < 2:
-        raise ValueError("the derivative of a degree-1 curve has degree 0, outside the model")
+        raise CurveError("the derivative of a degree-1 curve has degree 0, outside the model")
     k, d = curve.knots, curve.degree
     a, b = curve.domain
     values, counts = np.unique(k[(k > a) & (k < b)], return_counts=True)
     if np.any(counts >= d):
         at = float(values[np.argmax(counts >= d)])
-        raise ValueError(f"the curve is only C0 at the knot {at!r}: its derivative jumps there")
+        raise CurveError(f"the curve is only C0 at the knot {at!r}: its derivative jumps there")
     pts = derivative_control_points(curve.control_points, k, d, 1)[1]
     return BSplineCurve(d - 1, k[1:-1], pts)
 
@@ -308,12 +318,15 @@ def _insert(
     return qk, qw
 
 
+@guarded
 def insert_knot(curve: BSplineCurve, t: float, times: int = 1) -> BSplineCurve:
     """Insert the knot ``t`` ``times`` times (Boehm; Piegl & Tiller A5.1).
 
     The shape is unchanged; rational curves are refined in homogeneous coordinates.
     The multiplicity may not exceed the degree inside the domain.
     """
+    require_curve(curve)
+    times = count(times, "times", 0, curve.degree)
     u = float(check_parameters(curve, t)[0])
     if times < 0:
         raise ValueError(f"times must be >= 0, got {times}")
@@ -335,6 +348,7 @@ def _piece(
     return np.concatenate([qk[:a], np.full(p + 1, u)]), qw[:a]
 
 
+@guarded
 def right_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
     """The piece on ``[t, t_{m-d}]``, clamped at ``t`` (the subdivision of seed Thm 3.5).
 
@@ -342,6 +356,8 @@ def right_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
     and its knot vector is ``[t]*(d+1), t_{r+1}, ..`` (erratum E3: the seed's
     interior formulas must read their knot differences here).
     """
+    require_curve(curve)
+    t = number(t, "t")
     u = float(check_parameters(curve, t)[0])
     if u >= curve.domain[1]:
         raise ParameterError(f"no curve is left to the right of the end {u!r}")
@@ -349,8 +365,11 @@ def right_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
     return BSplineCurve.from_homogeneous(curve.degree, knots, rows, curve.is_rational)
 
 
+@guarded
 def left_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
     """The piece on ``[t_d, t]``, clamped at ``t``; its last control point is ``C(t)``."""
+    require_curve(curve)
+    t = number(t, "t")
     u = float(check_parameters(curve, t)[0])
     if u <= curve.domain[0]:
         raise ParameterError(f"no curve is left to the left of the start {u!r}")
@@ -358,8 +377,11 @@ def left_piece(curve: BSplineCurve, t: float) -> BSplineCurve:
     return BSplineCurve.from_homogeneous(curve.degree, knots, rows, curve.is_rational)
 
 
+@guarded
 def split(curve: BSplineCurve, t: float) -> tuple[BSplineCurve, BSplineCurve]:
     """Split at an interior parameter into the pieces on ``[t_d, t]`` and ``[t, t_{m-d}]``."""
+    require_curve(curve)
+    t = number(t, "t")
     return left_piece(curve, t), right_piece(curve, t)
 
 

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .checks import require_real_array
 from .errors import CurveError
 
 __all__ = ["BSplineCurve"]
@@ -35,9 +36,10 @@ def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
 def _as_float_array(value: Any, name: str) -> NDArray[np.float64]:
     if isinstance(value, (str, bytes)):
         raise CurveError(f"{name} must be numbers, got a string")
+    require_real_array(value, name, CurveError)
     try:
         a = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise CurveError(f"{name} must be numbers ({exc})") from None
     return a
 

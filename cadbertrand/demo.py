@@ -6,7 +6,7 @@
 2. build123d's ``Helix(pitch=5, height=20, radius=3)`` and its mate at distance 1,
    with tubes around both and the strip of common normals between them.
 
-Everything is written into one folder: JSON curves, STEP (curves as named edges,
+Everything is written into one folder, all files or none: JSON curves, STEP (curves as named edges,
 tubes, strip), STL (tubes and strip) and a PNG.
 """
 
@@ -20,8 +20,8 @@ import numpy as np
 
 from .bertrand import pair_at
 from .cli.common import Progress, format_frames
-from .errors import InputFileError
 from .frenet import frenet
+from .outputs import staged_folder
 from .sources import load_curve, save_curve
 
 __all__ = ["run_demo"]
@@ -36,19 +36,20 @@ def _normal_gap(a, b, t: float) -> float:
 
 
 def run_demo(args: argparse.Namespace) -> int:
-    """Run the demonstration into ``args.output`` and print a summary with the paths."""
+    """Run the demonstration into ``args.output`` and print a summary with the paths.
+
+    The files appear all together or not at all: they are written into a staging
+    folder beside ``args.output`` (:func:`cadbertrand.outputs.staged_folder`), which
+    becomes it at the end.
+    """
     start = time.perf_counter()
     folder = Path(args.output)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputFileError(f"{folder}: cannot create the demo folder ({exc.strerror})") from None
     written: list[Path] = []
-    with Progress(8, "demo") as progress:
-        _run(folder, written, progress)
+    with staged_folder(folder) as stage, Progress(8, "demo") as progress:
+        _run(stage, written, progress)
     print(f"\nwrote {len(written)} files in {time.perf_counter() - start:.1f} s:")
     for path in written:
-        print(f"  {path}")
+        print(f"  {folder / path.name}")
     return 0
 
 

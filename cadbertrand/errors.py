@@ -3,18 +3,22 @@
 Every error cadbertrand raises on purpose derives from :class:`CadBertrandError`.
 Errors caused by the input (a malformed curve, a parameter outside the domain, an
 unreadable file) also derive from :class:`ValueError`, so callers that already catch
-``ValueError`` keep working. The CLI turns any of them into a one-line message and
-exit status 2.
+``ValueError`` keep working; an argument of the wrong type raises
+:class:`ArgumentTypeError`, also a :class:`TypeError`. The CLI turns any of them into
+a one-line message and exit status 2.
 """
 
 from __future__ import annotations
 
 __all__ = [
+    "ArgumentTypeError",
     "CadBertrandError",
     "CurveError",
     "DegenerateGeometryError",
     "InputFileError",
+    "KernelError",
     "ParameterError",
+    "RangeError",
 ]
 
 
@@ -40,3 +44,17 @@ class DegenerateGeometryError(CadBertrandError, ValueError):
     Raised, for example, where the principal normal is needed but the curvature
     vanishes (a straight run or an inflection), or where the speed is zero.
     """
+
+
+class ArgumentTypeError(CadBertrandError, TypeError):
+    """An argument is of the wrong type (a string where a curve or a number belongs)."""
+
+
+class RangeError(CadBertrandError, ValueError):
+    """A number, or a result computed from the input, lies beyond what can be represented
+    or beyond a stated limit (a count, a size, the float range); refused, never written."""
+
+
+class KernelError(CadBertrandError, ValueError):
+    """OpenCascade refused or failed on the input (its ``Standard_Failure`` exceptions),
+    or the input exceeds one of its limits (degree 25 at most)."""

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, component_derivatives
+from .checks import guarded, member, positive, require_curve
 from .curve import BSplineCurve
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
@@ -142,6 +143,7 @@ def _unwrap(frame: FrenetFrame) -> FrenetFrame:
     return FrenetFrame(*(getattr(frame, f)[0] for f in frame.__dataclass_fields__))
 
 
+@guarded
 def frenet(
     curve: BSplineCurve,
     t: ArrayLike,
@@ -169,6 +171,9 @@ def frenet(
     FrenetFrame
         Scalars for a scalar ``t``; ``(m, 3)`` / ``(m,)`` arrays otherwise.
     """
+    require_curve(curve)
+    method = member(FrenetMethod, method, "method")
+    curvature_rtol = positive(curvature_rtol, "curvature_rtol")
     method = FrenetMethod(method)
     scalar = np.ndim(t) == 0
     u = check_parameters(curve, t).copy()  # the frame owns (and freezes) its t

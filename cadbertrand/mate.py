@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bspline import evaluate
+from .checks import count, guarded, positive, require_curve
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -85,6 +86,7 @@ def check_samples(curve: BSplineCurve, per_span: int) -> NDArray[np.float64]:
     return span_samples(np.unique(curve.knots[(curve.knots >= a) & (curve.knots <= b)]), per_span)
 
 
+@guarded
 def classify(curve: BSplineCurve, rtol: float = SHAPE_RTOL, samples: int = 64) -> Classification:
     """Planar, circular helix, Bertrand (``a kappa + b tau = 1``) or not Bertrand.
 
@@ -92,6 +94,9 @@ def classify(curve: BSplineCurve, rtol: float = SHAPE_RTOL, samples: int = 64) -
     a plane iff its control points do); the rest from curvature and torsion at
     ``samples`` points per knot span.
     """
+    require_curve(curve)
+    rtol = positive(rtol, "rtol")
+    samples = count(samples, "samples", 2, 100_000)
     pts = curve.control_points
     centred = pts - pts.mean(axis=0)
     sv = np.linalg.svd(centred, compute_uv=False)
@@ -340,6 +345,7 @@ def _number(name: str, value: object, positive: bool = False) -> float:
     return x
 
 
+@guarded
 def bertrand_mate(
     curve: BSplineCurve,
     distance: float,
@@ -386,6 +392,9 @@ def bertrand_mate(
     ParameterError
         For a non-finite distance or a non-positive tolerance.
     """
+    require_curve(curve)
+    max_refinements = count(max_refinements, "max_refinements", 0, 64)
+    check_per_span = count(check_per_span, "check_per_span", 2, 100_000)
     distance = _number("distance", distance)
     tol = _number("tol", tol, positive=True)
     if angle_tol is None:

@@ -23,8 +23,10 @@ from typing import Any
 
 import numpy as np
 
+from .checks import guarded, require_curve, require_kernel_degree
 from .curve import BSplineCurve
 from .errors import CurveError, InputFileError
+from .shape_checks import require_shapes
 
 __all__ = [
     "from_occ",
@@ -50,8 +52,11 @@ def _knots_to_occ(knots: np.ndarray) -> tuple[list[float], list[int]]:
     return values, mults
 
 
+@guarded
 def to_occ(curve: BSplineCurve) -> Any:
     """The curve as an OCP ``Geom_BSplineCurve`` (poles, weights, knots bit-identical)."""
+    require_curve(curve)
+    require_kernel_degree(curve)
     from OCP.Geom import Geom_BSplineCurve
     from OCP.gp import gp_Pnt
     from OCP.TColgp import TColgp_Array1OfPnt
@@ -76,8 +81,11 @@ def to_occ(curve: BSplineCurve) -> Any:
     return Geom_BSplineCurve(poles, w, kn, mu, curve.degree, False, False)
 
 
+@guarded
 def to_occ_edge(curve: BSplineCurve) -> Any:
     """The curve as an OCP ``TopoDS_Edge``."""
+    require_curve(curve)
+    require_kernel_degree(curve)
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge
 
     maker = BRepBuilderAPI_MakeEdge(to_occ(curve))
@@ -86,15 +94,21 @@ def to_occ_edge(curve: BSplineCurve) -> Any:
     return maker.Edge()
 
 
+@guarded
 def to_build123d(curve: BSplineCurve) -> Any:
     """The curve as a build123d ``Edge``."""
+    require_curve(curve)
+    require_kernel_degree(curve)
     import build123d
 
     return build123d.Edge(to_occ_edge(curve))
 
 
+@guarded
 def to_cadquery(curve: BSplineCurve) -> Any:
     """The curve as a CadQuery ``Edge``."""
+    require_curve(curve)
+    require_kernel_degree(curve)
     import cadquery
 
     return cadquery.Edge(to_occ_edge(curve))
@@ -137,6 +151,7 @@ def _geom_to_bspline(geom: Any, first: float | None = None, last: float | None =
         ) from None
 
 
+@guarded
 def from_occ(obj: Any) -> BSplineCurve:
     """A curve from an OCP ``Geom_Curve`` / ``TopoDS_Edge``, or a build123d/CadQuery ``Edge``.
 
@@ -194,12 +209,14 @@ def quiet_kernel() -> Iterator[None]:
         os.close(null)
 
 
+@guarded
 def write_step(path: str, shapes: list[tuple[str, Any]]) -> None:
     """Write named OCP shapes (edges, faces, solids) to one STEP file, atomically.
 
     Each ``(name, shape)`` becomes a product of that name (XCAF), which build123d,
     CadQuery and CAD programs show as the part's name.
     """
+    require_shapes(shapes, named=True)
     from OCP.IFSelect import IFSelect_RetDone
     from OCP.STEPCAFControl import STEPCAFControl_Writer
     from OCP.STEPControl import STEPControl_AsIs

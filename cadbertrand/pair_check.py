@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bspline import evaluate
+from .checks import count, guarded, positive, require_curve
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -86,6 +87,7 @@ def _meeting_parameters(
     return np.where(found, 0.5 * (lo + hi), fallback)
 
 
+@guarded
 def check_pair(
     a: BSplineCurve,
     b: BSplineCurve,
@@ -107,6 +109,11 @@ def check_pair(
     a position error ``e`` shows in the normal roughly as ``e / h^2`` over a span ``h``
     (build123d's helix and its mate: 1.5e-6 rad).
     """
+    require_curve(a, "a")
+    require_curve(b, "b")
+    tol = positive(tol, "tol")
+    samples = count(samples, "samples", 2, 1_000_000)
+    angle_tol = positive(angle_tol, "angle_tol")
     if not (np.isfinite(tol) and tol > 0):
         raise ParameterError(f"tol must be a positive number, got {tol!r}")
     if samples < 2:

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .bspline import evaluate
+from .checks import count, guarded, require_curves
 from .curve import BSplineCurve
 from .frenet import frenet
 
@@ -21,6 +22,7 @@ __all__ = ["plot_curves"]
 COLOURS = ("#1f5fa8", "#c8501e", "#2e8b57", "#8a3ea8", "#a88a1f")
 
 
+@guarded
 def plot_curves(
     path: str | os.PathLike[str],
     curves: Sequence[BSplineCurve],
@@ -52,6 +54,9 @@ def plot_curves(
     -------
     (width, height) : the image size in pixels.
     """
+    require_curves(curves, names)
+    samples = count(samples, "samples", 2, 100_000)
+    dpi = count(dpi, "dpi", 10, 1000)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 

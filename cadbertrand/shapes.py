@@ -21,14 +21,17 @@ from typing import Any
 
 import numpy as np
 
+from .checks import guarded, positive, require_curve
 from .curve import BSplineCurve
 from .errors import CurveError, InputFileError
 from .frenet import frenet
 from .occ import quiet_kernel, to_occ, to_occ_edge
+from .shape_checks import require_deflection, require_shapes
 
 __all__ = ["bertrand_strip", "mesh_is_needed", "tube", "write_stl"]
 
 
+@guarded
 def tube(curve: BSplineCurve, radius: float) -> Any:
     """A solid tube of ``radius`` around ``curve`` (an OCP ``TopoDS_Solid``).
 
@@ -39,6 +42,8 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
         OCCT cannot close (for example a radius beyond the radius of curvature,
         where the tube would intersect itself).
     """
+    require_curve(curve)
+    radius = positive(radius, "radius")
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
     from OCP.BRepCheck import BRepCheck_Analyzer
     from OCP.BRepOffsetAPI import BRepOffsetAPI_MakePipeShell
@@ -79,6 +84,7 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
     return shape
 
 
+@guarded
 def bertrand_strip(curve: BSplineCurve, mate: BSplineCurve) -> Any:
     """The ruled face between ``curve`` and ``mate`` by equal parameter (OCP ``TopoDS_Face``).
 
@@ -87,6 +93,8 @@ def bertrand_strip(curve: BSplineCurve, mate: BSplineCurve) -> Any:
     CurveError
         If the two curves do not share their parameter domain.
     """
+    require_curve(curve)
+    require_curve(mate, "mate")
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace
     from OCP.GeomFill import GeomFill
 
@@ -114,12 +122,16 @@ def mesh_is_needed(shapes: list[Any]) -> None:
     )
 
 
+@guarded
 def write_stl(path: str, shapes: list[Any], deflection: float) -> None:
     """Mesh ``shapes`` (linear ``deflection``, 0.2 rad angular) into one binary STL file.
 
     Written atomically: a temporary file beside ``path`` replaces it only when
     complete.
     """
+    require_shapes(shapes)
+    deflection = positive(deflection, "deflection")
+    require_deflection(shapes, deflection)
     from OCP.BRep import BRep_Builder
     from OCP.BRepMesh import BRepMesh_IncrementalMesh
     from OCP.StlAPI import StlAPI_Writer

@@ -8,14 +8,20 @@ load OCP (and build123d for the helix) on demand.
 from __future__ import annotations
 
 import json
+import math
 import os
-import tempfile
+import stat
+from collections import OrderedDict
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from .checks import fmt, guarded, require_curve
 from .curve import BSplineCurve
-from .errors import CadBertrandError, CurveError, InputFileError
+from .errors import ArgumentTypeError, CadBertrandError, CurveError, InputFileError, RangeError
+from .outputs import Output, check_output, write_output
 
 __all__ = ["EXAMPLES", "atomic_write", "dumps_json", "dumps_records", "load_curve", "save_curve"]
 
@@ -49,19 +55,60 @@ EXAMPLES: dict[str, Callable[[], BSplineCurve]] = {
 }
 
 
+#: The largest JSON curve file read (bytes): 200,000 control points take about 15 MB.
+MAX_JSON_BYTES = 256 * 1024 * 1024
+_FLOAT_MAX = float(np.finfo(np.float64).max)
+
+
 def _reject_constant(name: str) -> float:
     raise ValueError(f"{name} is not a number JSON allows")
 
 
+def _json_int(text: str) -> int:
+    value = int(text)
+    if abs(value) > _FLOAT_MAX:
+        raise ValueError(f"the integer {fmt(value)} is beyond the float range")
+    return value
+
+
+def _json_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"the number {text[:24]} is beyond the float range")
+    return value
+
+
 def _read_json(path: Path) -> Any:
     try:
-        text = path.read_text(encoding="utf-8")
+        st = path.stat()
     except FileNotFoundError:
         raise InputFileError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputFileError(f"{path}: cannot read ({exc})") from None
+    except OSError as exc:
+        raise InputFileError(f"{path}: cannot read ({exc.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise InputFileError(f"{path}: not a regular file; a curve is read from a file")
+    if st.st_size > MAX_JSON_BYTES:
+        raise InputFileError(
+            f"{path}: {st.st_size} bytes, more than the {MAX_JSON_BYTES} a curve file may hold"
+        )
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        with path.open("rb") as f:
+            raw = f.read(MAX_JSON_BYTES + 1)
+        if len(raw) > MAX_JSON_BYTES:
+            raise InputFileError(f"{path}: more than the {MAX_JSON_BYTES} bytes a curve may hold")
+        text = raw.decode("utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise InputFileError(f"{path}: cannot read ({reason})") from None
+    try:
+        return json.loads(
+            text,
+            parse_constant=_reject_constant,
+            parse_int=_json_int,
+            parse_float=_json_float,
+        )
+    except RecursionError:
+        raise InputFileError(f"{path}: malformed JSON (nested too deeply)") from None
     except ValueError as exc:
         raise InputFileError(f"{path}: malformed JSON ({exc})") from None
 
@@ -69,12 +116,16 @@ def _read_json(path: Path) -> Any:
 def _split_step_selector(source: str) -> tuple[str, int | None]:
     head, sep, tail = source.rpartition(":")
     if sep and head.lower().endswith((".step", ".stp")):
-        if not tail.isdigit():
-            raise InputFileError(f"{source}: the edge selector after ':' must be an index >= 0")
+        if not (tail.isascii() and tail.isdigit()):
+            raise InputFileError(
+                f"{source}: the edge selector after ':' must be an index >= 0 "
+                "(ASCII digits)"
+            )
         return head, int(tail)
     return source, None
 
 
+@guarded
 def load_curve(source: str | os.PathLike[str] | Mapping[str, Any]) -> BSplineCurve:
     """Load a curve from wherever a user has one.
 
@@ -96,7 +147,13 @@ def load_curve(source: str | os.PathLike[str] | Mapping[str, Any]) -> BSplineCur
     """
     if isinstance(source, Mapping):
         return BSplineCurve.from_dict(source)
+    if not isinstance(source, (str, os.PathLike)):
+        raise ArgumentTypeError(
+            f"a curve source is a path, 'example:NAME' or a dict, got {type(source).__name__}"
+        )
     text = os.fspath(source)
+    if not isinstance(text, str):
+        raise ArgumentTypeError("a curve source path must be text, not bytes")
     if text.startswith("example:"):
         name = text[len("example:") :]
         if name not in EXAMPLES:
@@ -120,12 +177,38 @@ def load_curve(source: str | os.PathLike[str] | Mapping[str, Any]) -> BSplineCur
     )
 
 
-def _load_step(path: Path, index: int) -> BSplineCurve:
-    if not path.is_file():
-        raise InputFileError(f"{path}: no such file")
-    from .occ import from_occ, read_step_edges
+#: STEP files read in this process, by path, device, inode, size and modification
+#: time: one read serves every edge query until the file changes.
+_STEP_CACHE: OrderedDict[tuple[Any, ...], list[Any]] = OrderedDict()
+_STEP_CACHE_SIZE = 4
+
+
+def _step_edges(path: Path) -> list[Any]:
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise InputFileError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise InputFileError(f"{path}: cannot read ({exc.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise InputFileError(f"{path}: not a regular file; a STEP file is read from a file")
+    key = (os.path.realpath(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+    if key in _STEP_CACHE:
+        _STEP_CACHE.move_to_end(key)
+        return _STEP_CACHE[key]
+    from .occ import read_step_edges
 
     edges = read_step_edges(str(path))
+    _STEP_CACHE[key] = edges
+    while len(_STEP_CACHE) > _STEP_CACHE_SIZE:
+        _STEP_CACHE.popitem(last=False)
+    return edges
+
+
+def _load_step(path: Path, index: int) -> BSplineCurve:
+    from .occ import from_occ
+
+    edges = _step_edges(path)
     if not edges:
         raise InputFileError(f"{path}: the STEP file holds no edges")
     if index >= len(edges):
@@ -139,48 +222,46 @@ def _load_step(path: Path, index: int) -> BSplineCurve:
         raise CurveError(f"{path}:{index}: {exc}") from None
 
 
-def atomic_write(path: str | os.PathLike[str], write: Callable[[str], None]) -> None:
-    """Write a file atomically: ``write`` fills a temporary file beside ``path``,
-    which then replaces ``path``. On any failure nothing is left behind.
+def atomic_write(path: str | os.PathLike[str] | Output, write: Callable[[str], None]) -> None:
+    """Write a file by the output rules of :mod:`cadbertrand.outputs`: ``write`` fills a
+    temporary file, which replaces a regular ``path`` atomically (or is written through
+    to a stream such as ``/dev/null``); on any failure nothing is left behind.
 
     Raises
     ------
     InputFileError
-        If the directory does not exist or cannot be written.
+        If the target cannot be written or may not be replaced (a folder, a socket).
     """
-    target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise InputFileError(f"{target}: cannot write, no such directory {folder}")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=folder)
-    except OSError as exc:
-        raise InputFileError(f"{target}: cannot write ({exc.strerror})") from None
-    os.close(fd)
-    try:
-        os.chmod(tmp, 0o644)
-        write(tmp)
-        os.replace(tmp, target)
-    except OSError as exc:
-        raise InputFileError(f"{target}: cannot write ({exc.strerror or exc})") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    write_output(path if isinstance(path, Output) else check_output(path), write)
 
 
 def dumps_json(data: Any) -> str:
-    """JSON text with NaN and infinities refused (they are not JSON)."""
-    return json.dumps(data, indent=2, allow_nan=False)
+    """JSON text with NaN and infinities refused (they are not JSON).
+
+    Raises
+    ------
+    RangeError
+        If a number is NaN or infinite: such a result is refused, never written.
+    """
+    try:
+        return json.dumps(data, indent=2, allow_nan=False)
+    except ValueError:
+        raise RangeError("a result is not finite (NaN or an overflow); nothing written") from None
 
 
 def dumps_records(records: list[dict[str, Any]]) -> str:
     """A JSON list with one record a line (NaN refused: undefined values are ``null``)."""
-    body = ",\n".join("  " + json.dumps(r, allow_nan=False) for r in records)
+    try:
+        body = ",\n".join("  " + json.dumps(r, allow_nan=False) for r in records)
+    except ValueError:
+        raise RangeError("a result is not finite (NaN or an overflow); nothing written") from None
     return "[\n" + body + "\n]" if records else "[]"
 
 
-def save_curve(curve: BSplineCurve, path: str | os.PathLike[str]) -> None:
-    """Write ``curve`` as a JSON file (atomically)."""
+@guarded
+def save_curve(curve: BSplineCurve, path: str | os.PathLike[str] | Output) -> None:
+    """Write ``curve`` as a JSON file (by the output rules: atomically for a file)."""
+    require_curve(curve)
     text = dumps_json(curve.to_dict()) + "\n"
 
     def write(tmp: str) -> None:

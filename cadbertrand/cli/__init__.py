@@ -10,8 +10,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from collections.abc import Sequence
 
+import numpy as np
+
+from ..checks import translate
 from ..errors import CadBertrandError
 from .common import Parser
 from .export import add_export_command
@@ -67,17 +71,32 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit status."""
+    """Run the command line; return the exit status.
+
+    Errors are one line on stderr and exit status 2. numpy's floating-point
+    warnings are not shown: results that come out NaN or infinite are refused by
+    the checks, not warned about.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args))
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return int(args.func(args))
     except CadBertrandError as exc:
-        print(f"cadbertrand {args.command}: error: {exc}", file=sys.stderr)
+        _refuse(args.command, exc)
+        return 2
+    except (OverflowError, FloatingPointError, RecursionError, MemoryError) as exc:
+        _refuse(args.command, translate(exc) or exc)
         return 2
     except KeyboardInterrupt:  # pragma: no cover - interactive only
         print("cadbertrand: interrupted", file=sys.stderr)
         return 130
+
+
+def _refuse(command: str, exc: BaseException) -> None:
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    print(f"cadbertrand {command}: error: {text}", file=sys.stderr)
 
 
 def entry_point() -> None:  # pragma: no cover - the console script

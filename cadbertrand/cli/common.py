@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NoReturn
 
@@ -14,20 +14,27 @@ import numpy as np
 from ..curve import BSplineCurve
 from ..errors import InputFileError
 from ..frenet import FrenetFrame
+from ..outputs import Output, check_output
 from ..sources import atomic_write, save_curve
 
 __all__ = [
     "CURVE_HELP",
+    "MAX_CHECK_SAMPLES",
+    "MAX_MAGNITUDE",
+    "MAX_SAMPLES",
     "Parser",
     "Progress",
     "add_curve_and_at",
+    "bounded_int",
     "curve_output",
     "emit",
+    "finite",
     "fmt_num",
     "fmt_vec",
     "format_frames",
     "parameter",
     "point",
+    "positive",
     "positive_int",
     "resolve_parameters",
     "write_curve",
@@ -46,25 +53,75 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
+#: The most parameters ``--samples`` may ask for (``frame``: a table of a million
+#: frames is already 300 MB of text).
+MAX_SAMPLES = 1_000_000
+#: The most sample parameters ``check --samples`` may ask for.
+MAX_CHECK_SAMPLES = 100_000
+#: Largest magnitude of a number given on the command line: far beyond any
+#: geometry, and far enough below the float range (1.8e308) that a sum or a product
+#: of two of them stays finite.
+MAX_MAGNITUDE = 1e100
+
+
+def _float(text: str) -> float:
+    """A decimal number as float, or an ArgumentTypeError (not finite, too large)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not np.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    if abs(value) > MAX_MAGNITUDE:
+        raise argparse.ArgumentTypeError(
+            f"must be at most {MAX_MAGNITUDE:g} in magnitude, got {text!r}"
+        )
+    return value
+
+
+def finite(text: str) -> float:
+    """``type=`` for options that take any finite number (``--theta``, ``--distance``)."""
+    return _float(text)
+
+
+def positive(text: str) -> float:
+    """``type=`` for tolerances, radii and deflections: finite and greater than zero."""
+    value = _float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
+
+
 def parameter(text: str) -> float | str:
     if text in ("start", "end"):
         return text
     try:
-        return float(text)
-    except ValueError:
+        return _float(text)
+    except argparse.ArgumentTypeError:
         raise argparse.ArgumentTypeError(
-            f"not a parameter: {text!r} (a number, 'start' or 'end')"
+            f"not a parameter: {text!r} (a finite number, 'start' or 'end')"
         ) from None
 
 
-def positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"not a positive integer: {text!r}")
-    return value
+def bounded_int(low: int, high: int) -> Callable[[str], int]:
+    """``type=`` for counts: an integer of ASCII digits from ``low`` to ``high``."""
+
+    def convert(text: str) -> int:
+        digits = text.strip()
+        if not (digits.isascii() and digits.isdigit()):
+            raise argparse.ArgumentTypeError(
+                f"not an integer from {low} to {high}: {text!r}"
+            )
+        if len(digits) > 18 or not low <= int(digits) <= high:
+            raise argparse.ArgumentTypeError(f"must be from {low} to {high}, got {text}")
+        return int(digits)
+
+    convert.__name__ = "count"
+    return convert
+
+
+#: ``type=`` for ``--samples`` of ``frame``.
+positive_int = bounded_int(1, MAX_SAMPLES)
 
 
 def add_curve_and_at(p: argparse.ArgumentParser, at_help: str, required: bool = False) -> None:
@@ -114,9 +171,9 @@ def format_frames(frame: FrenetFrame) -> str:
     return "\n".join(lines)
 
 
-def emit(text: str, output: str | None) -> None:
-    """Print ``text``, or write it (atomically) to ``output`` when given."""
-    if output is None:
+def emit(text: str, output: Output | str | None) -> None:
+    """Print ``text``, or write it by the output rules to ``output`` when given."""
+    if output is None or (isinstance(output, Output) and output.kind == "stdout"):
         print(text)
         return
 
@@ -127,20 +184,25 @@ def emit(text: str, output: str | None) -> None:
 
 
 def point(text: str) -> tuple[float, float, float]:
+    parts = text.split(",")
     try:
-        values = tuple(float(v) for v in text.split(","))
-    except ValueError:
+        values = tuple(_float(v) for v in parts)
+    except argparse.ArgumentTypeError:
         values = ()
     if len(values) != 3:
-        raise argparse.ArgumentTypeError(f"not a point X,Y,Z: {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"not a point X,Y,Z of finite numbers (at most {MAX_MAGNITUDE:g}): {text!r}"
+        )
     return values  # type: ignore[return-value]
 
 
-def curve_output(path: str) -> str:
-    """Check an output path's kind before any work is done."""
+def curve_output(path: str, inputs: Sequence[str] = ()) -> str:
+    """Check an output path (kind, target, not one of ``inputs``) before any work."""
+    if path == "-":
+        raise InputFileError("-o -: the curve goes to a file (the summary is standard output)")
     if Path(path).suffix.lower() not in (".json", ".step", ".stp"):
         raise InputFileError(f"{path}: the output must be a .json or .step file")
-    return path
+    return check_output(path, inputs).path
 
 
 def write_curve(curve: BSplineCurve, path: str, name: str) -> None:

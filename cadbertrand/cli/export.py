@@ -10,7 +10,7 @@ import numpy as np
 from ..curve import BSplineCurve
 from ..errors import InputFileError
 from ..sources import load_curve
-from .common import CURVE_HELP, Progress
+from .common import CURVE_HELP, Progress, positive
 
 __all__ = ["add_export_command"]
 
@@ -114,7 +114,7 @@ def add_export_command(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--tube",
-        type=float,
+        type=positive,
         metavar="R",
         help="add a solid tube of radius R around each curve (corrected-Frenet sweep)",
     )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..frenet import frenet
+from ..outputs import check_output
 from ..sources import dumps_records, load_curve
 from .common import add_curve_and_at, emit, format_frames, positive_int, resolve_parameters
 
@@ -12,11 +13,12 @@ __all__ = ["add_frame_command"]
 
 
 def _cmd_frame(args: argparse.Namespace) -> int:
+    out = None if args.output is None else check_output(args.output, [args.curve], stdout=True)
     curve = load_curve(args.curve)
     u = resolve_parameters(curve, args.at, args.samples)
     frame = frenet(curve, u, method=args.method)
     text = dumps_records(frame.records()) if args.json else format_frames(frame)
-    emit(text, args.output)
+    emit(text, out)
     return 0
 
 
@@ -51,5 +53,7 @@ def add_frame_command(sub: argparse._SubParsersAction) -> None:
         help="vectorized derivatives (default) or the seed's closed forms (Thms 3.3-3.5)",
     )
     p.add_argument("--json", action="store_true", help="print JSON records instead of a table")
-    p.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of printing")
+    p.add_argument(
+        "-o", "--output", metavar="OUT", help="write to OUT instead of printing ('-': print)"
+    )
     p.set_defaults(func=_cmd_frame)

@@ -10,11 +10,14 @@ from ..frenet import frenet
 from ..sources import dumps_json, load_curve
 from .common import (
     CURVE_HELP,
+    MAX_CHECK_SAMPLES,
     add_curve_and_at,
+    bounded_int,
     curve_output,
+    finite,
     fmt_vec,
     point,
-    positive_int,
+    positive,
     resolve_parameters,
     write_curve,
 )
@@ -25,7 +28,7 @@ __all__ = ["add_pair_commands"]
 def _cmd_pair(args: argparse.Namespace) -> int:
     from ..bertrand import pair_at
 
-    out = curve_output(args.output)
+    out = curve_output(args.output, [args.curve])
     curve = load_curve(args.curve)
     through = None
     if args.through:
@@ -63,7 +66,7 @@ def _cmd_mate(args: argparse.Namespace) -> int:
 
     from ..mate import bertrand_mate
 
-    out = curve_output(args.output)
+    out = curve_output(args.output, [args.curve])
     curve = load_curve(args.curve)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # they are in the report
@@ -143,16 +146,16 @@ def add_pair_commands(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--theta",
-        type=float,
+        type=finite,
         default=0.0,
         metavar="RAD",
         help="turn of the second tangent in the rectifying plane (default 0)",
     )
-    p.add_argument("--k", type=float, default=0.0, help="the free coefficient k (default 0)")
+    p.add_argument("--k", type=finite, default=0.0, help="the free coefficient k (default 0)")
     where = p.add_mutually_exclusive_group()
     where.add_argument(
         "--offset",
-        type=float,
+        type=finite,
         default=0.0,
         metavar="D",
         help="the second curve passes through alpha(t) + D N(t) (default 0)",
@@ -179,12 +182,12 @@ def add_pair_commands(sub: argparse._SubParsersAction) -> None:
     p.add_argument("curve", metavar="CURVE", help=CURVE_HELP)
     p.add_argument(
         "--distance",
-        type=float,
+        type=finite,
         required=True,
         metavar="D",
         help="signed distance along the principal normal",
     )
-    p.add_argument("--tol", type=float, default=1e-6, help="fitting tolerance (default 1e-6)")
+    p.add_argument("--tol", type=positive, default=1e-6, help="fitting tolerance (default 1e-6)")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.json or OUT.step")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.set_defaults(func=_cmd_mate)
@@ -202,15 +205,15 @@ def add_pair_commands(sub: argparse._SubParsersAction) -> None:
     p.add_argument("b", metavar="B", help="the second curve, as A")
     p.add_argument(
         "--samples",
-        type=positive_int,
+        type=bounded_int(2, MAX_CHECK_SAMPLES),
         default=101,
         metavar="N",
         help="parameters of A to examine (default 101)",
     )
-    p.add_argument("--tol", type=float, default=1e-6, help="distance tolerance (default 1e-6)")
+    p.add_argument("--tol", type=positive, default=1e-6, help="distance tolerance (default 1e-6)")
     p.add_argument(
         "--angle-tol",
-        type=float,
+        type=positive,
         default=1e-4,
         metavar="RAD",
         help="angle tolerance (default 1e-4)",

@@ -1,0 +1,246 @@
+"""Argument checks shared by the public functions, and the one error boundary.
+
+Every public function checks its arguments here, at its very top, before any work
+starts, and is wrapped by :func:`guarded`, which turns the failures that no check
+can foresee (OpenCascade's ``Standard_Failure`` exceptions, a singular linear
+solve, a float overflow, input nested too deeply, memory exhausted) into the
+project's own errors. So a caller sees only :class:`~cadbertrand.errors.CadBertrandError`
+subclasses for bad arguments and bad geometry, and messages show plain numbers
+(``0.5``, never ``np.float64(0.5)``).
+
+This module is part of the numpy core: it never imports a CAD kernel.
+"""
+
+from __future__ import annotations
+
+import enum
+import functools
+import math
+import numbers
+import threading
+from collections.abc import Callable, Sequence
+from typing import Any, ParamSpec, TypeVar
+
+import numpy as np
+
+from .errors import (
+    ArgumentTypeError,
+    CadBertrandError,
+    DegenerateGeometryError,
+    KernelError,
+    ParameterError,
+    RangeError,
+)
+
+__all__ = [
+    "OCC_MAX_DEGREE",
+    "count",
+    "fmt",
+    "guarded",
+    "member",
+    "number",
+    "positive",
+    "require_curve",
+    "require_curves",
+    "require_kernel_degree",
+    "require_real_array",
+    "translate",
+]
+
+#: OpenCascade's largest B-spline degree (``Geom_BSplineCurve::MaxDegree()``).
+OCC_MAX_DEGREE = 25
+
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+_depth = threading.local()
+
+
+def fmt(value: Any) -> str:
+    """A value for a message: plain numbers (``0.5``, not ``np.float64(0.5)``), short text."""
+    if isinstance(value, (bool, np.bool_)):
+        return str(bool(value))
+    if isinstance(value, (numbers.Integral, np.integer)):
+        text = str(int(value))
+        return text if len(text) <= 24 else f"{text[:12]}...({len(text)} digits)"
+    if isinstance(value, (numbers.Real, np.floating)):
+        return repr(float(value))
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape}"
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _is_real_scalar(value: Any) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    return isinstance(value, (numbers.Real, np.integer, np.floating))
+
+
+def number(value: Any, name: str) -> float:
+    """``value`` as a finite float; bools, strings and non-finite values are refused.
+
+    Raises
+    ------
+    ArgumentTypeError
+        For something that is not a real number.
+    RangeError
+        For an integer beyond the float range.
+    ParameterError
+        For NaN or an infinity.
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if not _is_real_scalar(value):
+        raise ArgumentTypeError(f"{name} must be a number, got {fmt(value)}")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise RangeError(f"{name} is beyond the float range: {fmt(value)}") from None
+    if not math.isfinite(x):
+        raise ParameterError(f"{name} must be a finite number, got {fmt(value)}")
+    return x
+
+
+def positive(value: Any, name: str) -> float:
+    """``value`` as a finite float greater than zero (see :func:`number`)."""
+    x = number(value, name)
+    if not x > 0:
+        raise ParameterError(f"{name} must be a positive number, got {fmt(value)}")
+    return x
+
+
+def count(value: Any, name: str, low: int, high: int) -> int:
+    """``value`` as an integer in ``[low, high]``; the message names the bounds.
+
+    Floats are accepted only when integral (``3.0``); ``2.5``, bools and strings
+    are refused.
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(
+        value, (numbers.Integral, np.integer, float, np.floating)
+    ):
+        raise ArgumentTypeError(f"{name} must be an integer, got {fmt(value)}")
+    if isinstance(value, (float, np.floating)):
+        if not (math.isfinite(value) and float(value).is_integer()):
+            raise ArgumentTypeError(f"{name} must be an integer, got {fmt(value)}")
+        if not low <= value <= high:
+            raise RangeError(f"{name} must be from {low} to {high}, got {fmt(value)}")
+        value = int(value)
+    n = int(value)
+    if not low <= n <= high:
+        raise RangeError(f"{name} must be from {low} to {high}, got {fmt(n)}")
+    return n
+
+
+def require_curve(value: Any, name: str = "curve") -> Any:
+    """``value`` itself when it is a :class:`~cadbertrand.curve.BSplineCurve`."""
+    from .curve import BSplineCurve
+
+    if not isinstance(value, BSplineCurve):
+        raise ArgumentTypeError(
+            f"{name} must be a BSplineCurve (see load_curve), got {type(value).__name__}"
+        )
+    return value
+
+
+def require_kernel_degree(curve: Any) -> None:
+    """Refuse a curve OpenCascade cannot hold: its degree is at most 25."""
+    if curve.degree > OCC_MAX_DEGREE:
+        raise KernelError(
+            f"degree {curve.degree} is beyond OpenCascade's maximum B-spline degree "
+            f"{OCC_MAX_DEGREE}; the curve cannot go into OCCT (STEP, STL, shapes)"
+        )
+
+
+def _leaves_ok(value: Any, depth: int) -> bool:
+    if isinstance(value, (list, tuple)):
+        if depth > 3:
+            return False
+        return all(_leaves_ok(v, depth + 1) for v in value)
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind in "iuf"
+    t = type(value)
+    return t is float or t is int or _is_real_scalar(value)
+
+
+def require_real_array(
+    value: Any, name: str, error: type[CadBertrandError] = ArgumentTypeError
+) -> None:
+    """Refuse arrays whose entries are not all real numbers (strings, bools, None).
+
+    numpy would turn ``"1"`` into 1.0 and ``True`` into 1.0; a curve's data are
+    numbers. Nesting deeper than the data need (3 levels) is refused too.
+    """
+    if isinstance(value, (str, bytes)) or not _leaves_ok(value, 0):
+        raise error(
+            f"{name} must be numbers (not strings, booleans or None), nested at most 3 deep"
+        )
+
+
+def translate(exc: BaseException) -> CadBertrandError | None:
+    """The project's error for a failure no argument check caught, or None."""
+    kind = type(exc)
+    module = kind.__module__ or ""
+    if module.startswith("OCP") or kind.__name__.startswith("Standard_"):
+        text = str(exc).strip() or "no message"
+        return KernelError(f"OpenCascade failed ({kind.__name__}: {text.splitlines()[0]})")
+    if isinstance(exc, np.linalg.LinAlgError):
+        return DegenerateGeometryError(f"a linear solve failed ({exc}); the data are degenerate")
+    if isinstance(exc, (OverflowError, FloatingPointError)):
+        return RangeError(f"a number went beyond the float range ({exc})")
+    if isinstance(exc, RecursionError):
+        return RangeError("the input is nested too deeply")
+    if isinstance(exc, MemoryError):
+        return RangeError("the input needs more memory than this machine has")
+    return None
+
+
+def guarded(func: Callable[_P, _R]) -> Callable[_P, _R]:
+    """Wrap a public function: failures beyond the argument checks become the project's
+    errors (see :func:`translate`), and numpy's floating-point warnings stay quiet in
+    the outermost call (results that come out NaN or infinite are checked, not warned
+    about)."""
+
+    @functools.wraps(func)
+    def wrapper(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        outer = not getattr(_depth, "n", 0)
+        _depth.n = getattr(_depth, "n", 0) + 1
+        try:
+            if outer:
+                with np.errstate(all="ignore"):
+                    return func(*args, **kwargs)
+            return func(*args, **kwargs)
+        except CadBertrandError:
+            raise
+        except (Exception, RecursionError, MemoryError) as exc:
+            mapped = translate(exc)
+            if mapped is None:
+                raise
+            raise mapped from None
+        finally:
+            _depth.n -= 1
+
+    return wrapper
+
+
+def member(kind: type[enum.Enum], value: Any, name: str) -> Any:
+    """``value`` as a member of the enumeration ``kind`` (a member or its value)."""
+    try:
+        return kind(value)
+    except (ValueError, TypeError):
+        known = ", ".join(repr(m.value) for m in kind)
+        raise ParameterError(f"{name} must be one of {known}, got {fmt(value)}") from None
+
+
+def require_curves(curves: Any, names: Any = None) -> None:
+    """A non-empty sequence of curves, and as many names (text) if names are given."""
+    if isinstance(curves, (str, bytes)) or not isinstance(curves, Sequence) or not curves:
+        raise ArgumentTypeError("curves must be a non-empty sequence of BSplineCurve")
+    for i, c in enumerate(curves):
+        require_curve(c, f"curves[{i}]")
+    if names is not None:
+        if isinstance(names, (str, bytes)) or not isinstance(names, Sequence):
+            raise ArgumentTypeError("names must be a sequence of text, one per curve")
+        if len(names) != len(curves) or not all(isinstance(n, str) for n in names):
+            raise ArgumentTypeError(f"names must be {len(curves)} texts, one per curve")

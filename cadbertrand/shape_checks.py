@@ -1,0 +1,58 @@
+"""Argument checks for the functions that take OpenCascade shapes (STEP and STL writers).
+
+OCP is imported lazily, inside the functions, like everywhere on the CAD side.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .checks import fmt
+from .errors import ArgumentTypeError, ParameterError
+
+__all__ = ["MIN_RELATIVE_DEFLECTION", "require_deflection", "require_shapes"]
+
+#: The smallest mesh deflection, relative to the shapes' size (bounding-box
+#: diagonal): finer meshes grow without bound (a NaN or tiny deflection never ends).
+MIN_RELATIVE_DEFLECTION = 1e-6
+
+
+def require_shapes(shapes: Any, named: bool = False) -> None:
+    """A non-empty list of OCP shapes, or of ``(name, shape)`` pairs when ``named``."""
+    from OCP.TopoDS import TopoDS_Shape
+
+    what = "(name, shape) pairs" if named else "OCP shapes"
+    if isinstance(shapes, (str, bytes)) or not isinstance(shapes, (list, tuple)) or not shapes:
+        raise ArgumentTypeError(f"shapes must be a non-empty list of {what}")
+    for i, item in enumerate(shapes):
+        if named:
+            if not (isinstance(item, (list, tuple)) and len(item) == 2):
+                raise ArgumentTypeError(f"shapes[{i}] must be a (name, shape) pair")
+            name, shape = item
+            if not isinstance(name, str):
+                raise ArgumentTypeError(f"shapes[{i}]: the name must be text, got {fmt(name)}")
+        else:
+            shape = item
+        shape = getattr(shape, "wrapped", shape)
+        if not isinstance(shape, TopoDS_Shape) or shape.IsNull():
+            raise ArgumentTypeError(
+                f"shapes[{i}] must be an OCP shape (TopoDS_Shape), got {type(shape).__name__}"
+            )
+
+
+def require_deflection(shapes: list[Any], deflection: float) -> None:
+    """Refuse a deflection below ``MIN_RELATIVE_DEFLECTION`` of the shapes' size."""
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    for shape in shapes:
+        BRepBndLib.Add_s(getattr(shape, "wrapped", shape), box)
+    if box.IsVoid():
+        return
+    size = box.CornerMin().Distance(box.CornerMax())
+    if deflection < MIN_RELATIVE_DEFLECTION * size:
+        raise ParameterError(
+            f"deflection {fmt(deflection)} is below {MIN_RELATIVE_DEFLECTION:g} of the "
+            f"shapes' size {size:.6g}: the mesh would not end"
+        )
