@@ -76,7 +76,7 @@ def _is_real_scalar(value: Any) -> bool:
     return isinstance(value, (numbers.Real, np.integer, np.floating))
 
 
-def number(value: Any, name: str) -> float:
+def number(value: Any, name: str, error: type[CadBertrandError] = ParameterError) -> float:
     """``value`` as a finite float; bools, strings and non-finite values are refused.
 
     Raises
@@ -86,7 +86,7 @@ def number(value: Any, name: str) -> float:
     RangeError
         For an integer beyond the float range.
     ParameterError
-        For NaN or an infinity.
+        For NaN or an infinity (or ``error``, when given).
     """
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
@@ -97,15 +97,15 @@ def number(value: Any, name: str) -> float:
     except OverflowError:
         raise RangeError(f"{name} is beyond the float range: {fmt(value)}") from None
     if not math.isfinite(x):
-        raise ParameterError(f"{name} must be a finite number, got {fmt(value)}")
+        raise error(f"{name} must be a finite number, got {fmt(value)}")
     return x
 
 
-def positive(value: Any, name: str) -> float:
+def positive(value: Any, name: str, error: type[CadBertrandError] = ParameterError) -> float:
     """``value`` as a finite float greater than zero (see :func:`number`)."""
-    x = number(value, name)
+    x = number(value, name, error)
     if not x > 0:
-        raise ParameterError(f"{name} must be a positive number, got {fmt(value)}")
+        raise error(f"{name} must be a positive number, got {fmt(value)}")
     return x
 
 

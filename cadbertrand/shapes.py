@@ -43,7 +43,7 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
         where the tube would intersect itself).
     """
     require_curve(curve)
-    radius = positive(radius, "radius")
+    radius = positive(radius, "the tube radius", CurveError)
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
     from OCP.BRepCheck import BRepCheck_Analyzer
     from OCP.BRepOffsetAPI import BRepOffsetAPI_MakePipeShell
