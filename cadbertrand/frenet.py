@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from .bspline import check_parameters, component_derivatives
 from .checks import guarded, member, positive, require_curve
 from .curve import BSplineCurve
+from .errors import ParameterError
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
@@ -174,6 +175,8 @@ def frenet(
     require_curve(curve)
     method = member(FrenetMethod, method, "method")
     curvature_rtol = positive(curvature_rtol, "curvature_rtol")
+    if np.size(t) == 0:
+        raise ParameterError("no parameters given: t is empty")
     method = FrenetMethod(method)
     scalar = np.ndim(t) == 0
     u = check_parameters(curve, t).copy()  # the frame owns (and freezes) its t

@@ -12,7 +12,7 @@ from typing import NoReturn
 import numpy as np
 
 from ..curve import BSplineCurve
-from ..errors import InputFileError
+from ..errors import InputFileError, RangeError
 from ..frenet import FrenetFrame
 from ..outputs import Output, check_output
 from ..sources import atomic_write, save_curve
@@ -36,6 +36,7 @@ __all__ = [
     "point",
     "positive",
     "positive_int",
+    "require_defined_normals",
     "resolve_parameters",
     "write_curve",
 ]
@@ -181,6 +182,18 @@ def emit(text: str, output: Output | str | None) -> None:
         Path(tmp).write_text(text + "\n", encoding="utf-8")
 
     atomic_write(output, write)
+
+
+def require_defined_normals(frame: FrenetFrame, what: str) -> None:
+    """Refuse a result whose normal is undefined or whose numbers overflowed."""
+    t = np.atleast_1d(frame.t)
+    for name in ("point", "normal"):
+        bad = ~np.all(np.isfinite(np.atleast_2d(getattr(frame, name))), axis=1)
+        if bad.any():
+            raise RangeError(
+                f"{what}'s {name} is undefined or beyond the float range at t = "
+                f"{float(t[np.argmax(bad)])!r}; nothing written"
+            )
 
 
 def point(text: str) -> tuple[float, float, float]:

@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-
 from ..curve import BSplineCurve
 from ..errors import InputFileError
+from ..outputs import check_output
 from ..sources import load_curve
 from .common import CURVE_HELP, Progress, positive
 
@@ -20,15 +19,16 @@ EXPORT_KINDS = (".step", ".stp", ".stl", ".png")
 
 def _cmd_export(args: argparse.Namespace) -> int:
     out = args.output
+    if out == "-":
+        raise InputFileError("-o -: export writes a .step, .stl or .png file; give its name")
     kind = Path(out).suffix.lower()
     if kind not in EXPORT_KINDS:
         raise InputFileError(f"{out}: the output must be a .step, .stl or .png file")
+    check_output(out, args.curves)
     if args.strip and len(args.curves) != 2:
         raise InputFileError(
             f"--strip takes two curves, the curve and its mate; got {len(args.curves)}"
         )
-    if args.tube is not None and not (np.isfinite(args.tube) and args.tube > 0):
-        raise InputFileError(f"--tube takes a positive radius, got {args.tube!r}")
     if kind == ".stl" and args.tube is None and not args.strip:
         raise InputFileError(
             "an STL file holds surfaces, and curves have none: add --tube R or --strip"

@@ -18,6 +18,7 @@ from .common import (
     fmt_vec,
     point,
     positive,
+    require_defined_normals,
     resolve_parameters,
     write_curve,
 )
@@ -37,6 +38,7 @@ def _cmd_pair(args: argparse.Namespace) -> int:
     mate = pair_at(curve, at, theta=args.theta, k=args.k, offset=args.offset, through=through)
     u = resolve_parameters(curve, args.at, None)
     f1, f2 = frenet(curve, u), frenet(mate, u)
+    require_defined_normals(f2, "the second curve")
     moved = curve.translated(f2.point[0] - f1.point[0])  # the default template (Thm 3.9)
     changed = np.flatnonzero(np.any(mate.control_points != moved.control_points, axis=1))
     write_curve(mate, out, "bertrand-pair")
