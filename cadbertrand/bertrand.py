@@ -22,12 +22,13 @@ of a piece are then fixed linear combinations of the control points.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from numbers import Real
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, find_spans, leading_points_matrix
-from .checks import guarded, require_curve
+from .checks import guarded, real_array, require_curve
 from .curve import BSplineCurve
 from .errors import CurveError, DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -138,8 +139,10 @@ def pair_at(
     require_curve(curve)
     if template is not None:
         require_curve(template, "template")
-    if at is None:
-        raise ParameterError("give at least one contact parameter")
+    if at is None or not isinstance(at, (str, Real, np.number, Sequence, np.ndarray)):
+        raise ParameterError(f"at: give 'start', 'end', a number or a list of them, got {at!r}")
+    theta, k, offset = real_array(theta, "theta"), real_array(k, "k"), real_array(offset, "offset")
+    through = None if through is None else real_array(through, "through")
     if curve.degree < 2:
         raise DegenerateGeometryError(
             f"a Bertrand pair at a point needs degree >= 2 (the curve has degree {curve.degree})"

@@ -16,7 +16,7 @@ from math import comb
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .checks import count, guarded, number, require_curve
+from .checks import count, guarded, number, parameters, require_curve
 from .curve import BSplineCurve
 from .errors import CurveError, ParameterError
 
@@ -50,12 +50,15 @@ def check_parameters(curve: BSplineCurve, t: ArrayLike) -> NDArray[np.float64]:
         If a parameter is not a finite number or lies outside ``curve.domain``.
     """
     require_curve(curve)
+    t = parameters(t)
     try:
         u = np.atleast_1d(np.asarray(t, dtype=np.float64))
     except (TypeError, ValueError):
         raise ParameterError(f"parameters must be numbers, got {t!r}") from None
     if u.ndim != 1:
         raise ParameterError(f"parameters must be a scalar or a flat array, got shape {u.shape}")
+    if u.size == 0:
+        raise ParameterError("no parameters given: the array is empty")
     bad = np.flatnonzero(~np.isfinite(u))
     if bad.size:
         raise ParameterError(f"parameter {float(u[bad[0]])!r} is not finite")
@@ -250,9 +253,10 @@ def derivatives(curve: BSplineCurve, t: ArrayLike, order: int = 3) -> NDArray[np
     (order + 1, 3) float for a scalar ``t``, (order + 1, m, 3) float for an array.
     """
     require_curve(curve)
+    t = parameters(t)
     order = count(order, "order", 0, 64)
     if order < 0:
-        raise ValueError(f"order must be >= 0, got {order}")
+        raise ParameterError(f"order must be >= 0, got {order}")
     scalar = np.ndim(t) == 0
     u = check_parameters(curve, t)
     out = np.ascontiguousarray(component_derivatives(curve, u, order).transpose(0, 2, 1))
@@ -297,7 +301,7 @@ def _insert(
     if times == 0:
         return knots, pw
     if s + times > p:
-        raise ValueError(f"knot {u!r} would reach multiplicity {s + times} > degree {p}")
+        raise ParameterError(f"knot {u!r} would reach multiplicity {s + times} > degree {p}")
     k = int(np.searchsorted(knots, u, side="right") - 1)
     n = pw.shape[0] - 1
     qk = np.concatenate([knots[: k + 1], np.full(times, u), knots[k + 1 :]])
@@ -326,10 +330,11 @@ def insert_knot(curve: BSplineCurve, t: float, times: int = 1) -> BSplineCurve:
     The multiplicity may not exceed the degree inside the domain.
     """
     require_curve(curve)
+    t = number(t, "t")
     times = count(times, "times", 0, curve.degree)
     u = float(check_parameters(curve, t)[0])
     if times < 0:
-        raise ValueError(f"times must be >= 0, got {times}")
+        raise ParameterError(f"times must be >= 0, got {times}")
     qk, qw = _insert(curve.knots, curve.degree, curve.homogeneous, u, times)
     return BSplineCurve.from_homogeneous(curve.degree, qk, qw, curve.is_rational)
 

@@ -22,6 +22,7 @@ from collections.abc import Callable, Sequence
 from typing import Any, ParamSpec, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .errors import (
     ArgumentTypeError,
@@ -39,7 +40,9 @@ __all__ = [
     "guarded",
     "member",
     "number",
+    "parameters",
     "positive",
+    "real_array",
     "require_curve",
     "require_curves",
     "require_kernel_degree",
@@ -244,3 +247,24 @@ def require_curves(curves: Any, names: Any = None) -> None:
             raise ArgumentTypeError("names must be a sequence of text, one per curve")
         if len(names) != len(curves) or not all(isinstance(n, str) for n in names):
             raise ArgumentTypeError(f"names must be {len(curves)} texts, one per curve")
+
+
+def real_array(value: Any, name: str) -> NDArray[np.float64]:
+    """``value`` as a float array of its own shape (0-d for a scalar).
+
+    Raises
+    ------
+    ParameterError
+        For values that are not numbers (strings, booleans, None), ragged lists,
+        or integers beyond the float range.
+    """
+    require_real_array(value, name, ParameterError)
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"{name} must be a number or a flat list of numbers") from None
+
+
+def parameters(value: Any) -> NDArray[np.float64]:
+    """Curve parameters as a float array of the same shape (see :func:`real_array`)."""
+    return real_array(value, "parameters")

@@ -17,9 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, component_derivatives
-from .checks import guarded, member, positive, require_curve
+from .checks import guarded, member, parameters, positive, require_curve
 from .curve import BSplineCurve
-from .errors import ParameterError
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
@@ -173,10 +172,9 @@ def frenet(
         Scalars for a scalar ``t``; ``(m, 3)`` / ``(m,)`` arrays otherwise.
     """
     require_curve(curve)
+    t = parameters(t)
     method = member(FrenetMethod, method, "method")
     curvature_rtol = positive(curvature_rtol, "curvature_rtol")
-    if np.size(t) == 0:
-        raise ParameterError("no parameters given: t is empty")
     method = FrenetMethod(method)
     scalar = np.ndim(t) == 0
     u = check_parameters(curve, t).copy()  # the frame owns (and freezes) its t

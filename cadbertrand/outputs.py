@@ -23,6 +23,7 @@ Every writer (JSON, STEP, STL, PNG, the demo's folder) goes through this module:
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import shutil
 import stat
@@ -209,7 +210,12 @@ def _write_stream(out: Output, tmp: str) -> None:
     flags = os.O_WRONLY | os.O_APPEND | getattr(os, "O_NOCTTY", 0)
     if stat.S_ISFIFO(os.stat(out.target).st_mode):
         flags |= os.O_NONBLOCK  # no reader: refuse rather than hang
-    fd = os.open(out.target, flags)
+    try:
+        fd = os.open(out.target, flags)
+    except OSError as exc:
+        if exc.errno == errno.ENXIO:
+            raise InputFileError(f"{out.path}: a FIFO that no process reads; refused") from None
+        raise
     try:
         if flags & os.O_NONBLOCK:
             os.set_blocking(fd, True)

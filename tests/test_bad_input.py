@@ -209,7 +209,7 @@ NUMBER_CASES = [
         "1000001",
     )],
     *[["frame", "good.json", "--at", v] for v in (
-        "nan", "inf", "-inf", "1e400", "abc", "5", "-0.5", "1e200",
+        "nan", "inf", "-inf", "1e400", "abc", "5", "-0.5", "1e200", "-1e308",
     )],
     ["frame", "good.json", "--method", "bogus"],
     # check: counts and tolerances

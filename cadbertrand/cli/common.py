@@ -94,14 +94,18 @@ def positive(text: str) -> float:
 
 
 def parameter(text: str) -> float | str:
+    """``type=`` for ``--at``: 'start', 'end' or any finite number (knots may be huge)."""
     if text in ("start", "end"):
         return text
     try:
-        return _float(text)
-    except argparse.ArgumentTypeError:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not np.isfinite(value):
         raise argparse.ArgumentTypeError(
             f"not a parameter: {text!r} (a finite number, 'start' or 'end')"
-        ) from None
+        )
+    return value
 
 
 def bounded_int(low: int, high: int) -> Callable[[str], int]:
