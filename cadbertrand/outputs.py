@@ -224,6 +224,20 @@ def _write_stream(out: Output, tmp: str) -> None:
         os.close(fd)
 
 
+def _reason(exc: OSError, folder: str) -> str:
+    """Why a write failed; a writer that only says it failed (OpenCascade's) is told
+    apart from a full disk by the space left."""
+    if exc.strerror:
+        return exc.strerror
+    try:
+        vfs = os.statvfs(folder)
+        if vfs.f_bavail * vfs.f_frsize < 1 << 16:
+            return f"{os.strerror(errno.ENOSPC)}: {exc}"
+    except OSError:
+        pass
+    return str(exc)
+
+
 def write_output(
     out: Output | str | os.PathLike[str], write: Callable[[str], None], suffix: str = ""
 ) -> None:
@@ -264,7 +278,7 @@ def write_output(
         else:
             _write_stream(out, tmp)
     except OSError as exc:
-        raise InputFileError(f"{out.path}: cannot write ({exc.strerror or exc})") from None
+        raise InputFileError(f"{out.path}: cannot write ({_reason(exc, folder)})") from None
     finally:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
