@@ -189,11 +189,13 @@ mount -t tmpfs -o size=256k tmpfs '{disk}'
 echo old > '{disk}/old.json'; echo old > '{disk}/old.step'
 mkdir '{disk}/old-demo'; echo old > '{disk}/old-demo/helix.json'
 dd if=/dev/zero of='{disk}/filler' bs=4k 2>/dev/null || true
-before=$(cd '{disk}' && (find . -type f -exec stat -c '%n %s %i %Y' {{}} +; find . -type d) | sort | md5sum)
+state() {{ cd '{disk}' && (find . -type f -exec stat -c '%n %s %i %Y' {{}} +; find . -type d) \
+    | sort | md5sum; }}
+before=$(state)
 set +e
 '{EXE}' {command} > /dev/null 2> '{tmp_path}/err'
 echo "rc=$?"
-after=$(cd '{disk}' && (find . -type f -exec stat -c '%n %s %i %Y' {{}} +; find . -type d) | sort | md5sum)
+after=$(state)
 [ "$before" = "$after" ] && echo same || (echo changed; ls -la '{disk}')
 cat '{disk}/old.json' '{disk}/old-demo/helix.json'
 """
