@@ -23,6 +23,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from cadbertrand import load_curve
@@ -139,9 +140,21 @@ def test_two_writers_of_one_target(tmp_path):
         assert p.returncode == 0, err
     assert step_complete(tmp_path / "both.step")
     assert temps(tmp_path) == []
-    # one of the two, whole: the file's only edge is one of the two curves, exactly
+    # one of the two, whole: the file's only edge is one of the two curves (OCCT writes
+    # reals to about 12 digits: the arc's weight comes back 4.5e-13 off, not bit for bit)
     got = load_curve(str(tmp_path / "both.step"))
-    assert got in (load_curve(GOOD), load_curve(ARC))
+
+    def same(a, b) -> bool:
+        return (
+            a.degree == b.degree
+            and a.knots.shape == b.knots.shape
+            and np.allclose(a.knots, b.knots, rtol=0, atol=1e-11)
+            and np.allclose(a.control_points, b.control_points, rtol=0, atol=1e-11)
+            and (a.weights is None) == (b.weights is None)
+            and (a.weights is None or np.allclose(a.weights, b.weights, rtol=0, atol=1e-11))
+        )
+
+    assert same(got, load_curve(GOOD)) or same(got, load_curve(ARC)), got
 
 
 # ---------------------------------------------------------------------- a full disk
