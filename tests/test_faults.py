@@ -99,9 +99,8 @@ def test_sigkill_mid_export_leaves_old_or_complete(tmp_path, suffix, complete):
             deadline = time.monotonic() + 60
             while proc.poll() is None and time.monotonic() < deadline:
                 if temps(tmp_path):
-                    time.sleep(rng.uniform(0, 0.004))
                     break
-                time.sleep(0.0005)
+                time.sleep(0.0002)
         else:  # kill at a random moment
             time.sleep(rng.uniform(0.3, 2.0))
         proc.send_signal(signal.SIGKILL)
