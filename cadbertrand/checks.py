@@ -34,6 +34,7 @@ from .errors import (
 )
 
 __all__ = [
+    "MATE_MAX_MAGNITUDE",
     "OCC_MAX_DEGREE",
     "count",
     "fmt",
@@ -46,6 +47,7 @@ __all__ = [
     "require_curve",
     "require_curves",
     "require_kernel_degree",
+    "require_magnitude",
     "require_real_array",
     "translate",
 ]
@@ -268,3 +270,21 @@ def real_array(value: Any, name: str) -> NDArray[np.float64]:
 def parameters(value: Any) -> NDArray[np.float64]:
     """Curve parameters as a float array of the same shape (see :func:`real_array`)."""
     return real_array(value, "parameters")
+
+
+#: Largest coordinate (and distance) the mate's least-squares fit works with: beyond
+#: it LAPACK's scaling overflows (measured: 1e77 fails, 1e50 fits as well as 1).
+MATE_MAX_MAGNITUDE = 1e50
+
+
+def require_magnitude(curve: Any, limit: float, what: str, **values: float) -> None:
+    """Refuse a curve whose coordinates, or named values, exceed ``limit`` in magnitude."""
+    reach = float(np.abs(curve.control_points).max())
+    if reach > limit:
+        raise RangeError(
+            f"{what} works with coordinates up to {limit:g} in magnitude; the curve reaches "
+            f"{reach:.3g}: scale it down"
+        )
+    for name, value in values.items():
+        if abs(value) > limit:
+            raise RangeError(f"{name} {fmt(value)} is beyond {what}'s limit of {limit:g}")

@@ -20,7 +20,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bspline import evaluate
-from .checks import count, guarded, positive, require_curve
+from .checks import (
+    MATE_MAX_MAGNITUDE,
+    count,
+    guarded,
+    number,
+    positive,
+    require_curve,
+    require_magnitude,
+)
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -395,6 +403,13 @@ def bertrand_mate(
     require_curve(curve)
     max_refinements = count(max_refinements, "max_refinements", 0, 64)
     check_per_span = count(check_per_span, "check_per_span", 2, 100_000)
+    require_magnitude(curve, MATE_MAX_MAGNITUDE, "the mate", distance=number(distance, "distance"))
+    size = max(curve.scale, abs(number(distance, "distance")))
+    if positive(tol, "tol") < 64 * np.finfo(float).eps * size:
+        raise ParameterError(
+            f"tol {tol:g} is below what float64 resolves at the size of the curve and the "
+            f"distance ({size:.3g}): at least {64 * np.finfo(float).eps * size:.2g}"
+        )
     distance = _number("distance", distance)
     tol = _number("tol", tol, positive=True)
     if angle_tol is None:

@@ -28,6 +28,11 @@ GOOD = {
     "control_points": [[0, 0, 0], [1, 2, 0], [2, 2, 1], [3, 0, 2], [4, 1, 3]],
 }
 LINE = {"degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 0, 0], [1, 1, 1]]}
+HX = {  # a helix-like cubic: curvature and torsion nowhere zero
+    "degree": 3,
+    "knots": [0, 0, 0, 0, 1, 1, 1, 1],
+    "control_points": [[3, 0, 0], [3, 1.6, 0.4], [1.6, 3, 0.8], [0, 3, 1.2]],
+}
 BIG = "1" + "0" * 400
 DEVICES = ("/dev/null", "/dev/full", "/dev/zero")
 
@@ -102,6 +107,10 @@ BAD_SOURCES = [
 def _make_sources(folder: Path) -> None:
     (folder / "good.json").write_text(json.dumps(GOOD))
     (folder / "line.json").write_text(json.dumps(LINE))
+    (folder / "hx.json").write_text(json.dumps(HX))
+    (folder / "hx77.json").write_text(
+        json.dumps({**HX, "control_points": (np.array(HX["control_points"]) * 1e77).tolist()})
+    )
     d = 30
     pts = np.random.default_rng(0).normal(size=(d + 1, 3)).tolist()
     (folder / "degree30.json").write_text(
@@ -155,16 +164,16 @@ def snapshot(folder: Path) -> dict[str, tuple]:
     return out
 
 
-def refuse(argv: list[str], folder: Path, capsys, monkeypatch) -> str:
+def refuse(argv: list[str], folder: Path, capfd, monkeypatch) -> str:
     """Run the command line in ``folder``; assert a clean refusal; return the message."""
     monkeypatch.chdir(folder)
     before = snapshot(folder)
-    capsys.readouterr()
+    capfd.readouterr()
     try:
         code = main(argv)
     except SystemExit as exc:  # argparse's usage errors
         code = exc.code
-    err = capsys.readouterr().err
+    err = capfd.readouterr().err
     assert code == 2, (argv, code, err)
     lines = err.strip("\n").splitlines()
     assert len(lines) == 1, (argv, err)
@@ -198,8 +207,8 @@ SOURCE_CASES = _source_cases()
 
 
 @pytest.mark.parametrize("argv", SOURCE_CASES, ids=[" ".join(a) for a in SOURCE_CASES])
-def test_bad_source_is_refused(argv, workdir, capsys, monkeypatch):
-    refuse(argv, workdir, capsys, monkeypatch)
+def test_bad_source_is_refused(argv, workdir, capfd, monkeypatch):
+    refuse(argv, workdir, capfd, monkeypatch)
 
 
 NUMBER_CASES = [
@@ -237,6 +246,9 @@ NUMBER_CASES = [
         "0", "-1", "nan", "1e308",
     )],
     ["mate", "line.json", "--distance", "0.1", "-o", "new.json"],
+    ["mate", "hx77.json", "--distance", "1", "-o", "new.json"],  # LAPACK would overflow
+    ["mate", "hx.json", "--distance", "1e60", "-o", "new.json"],
+    ["mate", "hx.json", "--distance", "1", "--tol", "1e-300", "-o", "new.json"],
     ["mate", "good.json", "-o", "new.json"],
     # export
     *[["export", "good.json", "-o", "new.step", "--tube", v] for v in (
@@ -255,18 +267,18 @@ NUMBER_CASES = [
 
 
 @pytest.mark.parametrize("argv", NUMBER_CASES, ids=[" ".join(a) for a in NUMBER_CASES])
-def test_bad_number_or_option_is_refused(argv, workdir, capsys, monkeypatch):
-    refuse(argv, workdir, capsys, monkeypatch)
+def test_bad_number_or_option_is_refused(argv, workdir, capfd, monkeypatch):
+    refuse(argv, workdir, capfd, monkeypatch)
 
 
-def test_a_refusal_names_the_option_the_user_typed(workdir, capsys, monkeypatch):
+def test_a_refusal_names_the_option_the_user_typed(workdir, capfd, monkeypatch):
     line = refuse(["mate", "good.json", "--distance", "1", "--tol", "1e308", "-o", "m.json"],
-                  workdir, capsys, monkeypatch)
+                  workdir, capfd, monkeypatch)
     assert "--tol" in line and "angle_tol" not in line
     line = refuse(["check", "good.json", "good.json", "--angle-tol", "nan"],
-                  workdir, capsys, monkeypatch)
+                  workdir, capfd, monkeypatch)
     assert "--angle-tol" in line
-    line = refuse(["frame", "good.json", "--samples", "1e12"], workdir, capsys, monkeypatch)
+    line = refuse(["frame", "good.json", "--samples", "1e12"], workdir, capfd, monkeypatch)
     assert "--samples" in line and "1000000" in line
 
 
@@ -300,16 +312,16 @@ OUTPUT_CASES = [
 
 
 @pytest.mark.parametrize("argv", OUTPUT_CASES, ids=[" ".join(a) for a in OUTPUT_CASES])
-def test_bad_output_is_refused(argv, workdir, capsys, monkeypatch):
-    refuse(argv, workdir, capsys, monkeypatch)
+def test_bad_output_is_refused(argv, workdir, capfd, monkeypatch):
+    refuse(argv, workdir, capfd, monkeypatch)
 
 
-def test_a_socket_is_never_replaced(workdir, capsys, monkeypatch, tmp_path):
+def test_a_socket_is_never_replaced(workdir, capfd, monkeypatch, tmp_path):
     sock = socket.socket(socket.AF_UNIX)
     path = tmp_path / "s.json"
     sock.bind(str(path))
     try:
-        refuse(["frame", str(workdir / "good.json"), "-o", str(path)], tmp_path, capsys,
+        refuse(["frame", str(workdir / "good.json"), "-o", str(path)], tmp_path, capfd,
                monkeypatch)
         assert stat.S_ISSOCK(path.lstat().st_mode)
     finally:
@@ -338,7 +350,7 @@ root_only = pytest.mark.skipif(
     ],
     ids=lambda a: " ".join(a),
 )
-def test_device_nodes_are_never_replaced(argv, workdir, tmp_path, capsys, monkeypatch):
+def test_device_nodes_are_never_replaced(argv, workdir, tmp_path, capfd, monkeypatch):
     """A character device named like an output (the full device, 1:7) is written
     through and fails for want of space; a block device is refused; both stay."""
     for name in ("good.json",):
@@ -346,14 +358,14 @@ def test_device_nodes_are_never_replaced(argv, workdir, tmp_path, capsys, monkey
     for name in ("full.json", "full.step", "full.stl", "full.png"):
         os.mknod(tmp_path / name, 0o666 | stat.S_IFCHR, os.makedev(1, 7))
     os.mknod(tmp_path / "disk.json", 0o666 | stat.S_IFBLK, os.makedev(7, 0))
-    refuse(argv, tmp_path, capsys, monkeypatch)
+    refuse(argv, tmp_path, capfd, monkeypatch)
     for name in ("full.json", "full.step", "full.stl", "full.png"):
         st = (tmp_path / name).lstat()
         assert stat.S_ISCHR(st.st_mode) and st.st_rdev == os.makedev(1, 7)
     assert stat.S_ISBLK((tmp_path / "disk.json").lstat().st_mode)
 
 
-def test_null_device_is_written_through(workdir, capsys, monkeypatch):
+def test_null_device_is_written_through(workdir, capfd, monkeypatch):
     monkeypatch.chdir(workdir)
     before = os.stat("/dev/null")
     assert main(["frame", "good.json", "-o", "/dev/null"]) == 0
@@ -369,11 +381,11 @@ def test_null_device_is_written_through(workdir, capsys, monkeypatch):
     assert not [p for p in os.listdir(workdir) if ".cadbertrand-tmp-" in p]
 
 
-def test_dash_prints_the_frames(workdir, capsys, monkeypatch):
+def test_dash_prints_the_frames(workdir, capfd, monkeypatch):
     monkeypatch.chdir(workdir)
-    capsys.readouterr()
+    capfd.readouterr()
     assert main(["frame", "good.json", "--at", "0", "--json", "-o", "-"]) == 0
-    records = json.loads(capsys.readouterr().out)
+    records = json.loads(capfd.readouterr().out)
     assert records[0]["t"] == 0.0
 
 
@@ -436,6 +448,9 @@ API_CASES = {
     "bertrand_mate(c, 1, check_per_span=0)": lambda p: cb.bertrand_mate(C, 1, check_per_span=0),
     "bertrand_mate('c', 1)": lambda p: cb.bertrand_mate("c", 1),
     "bertrand_mate(line, 1)": lambda p: cb.bertrand_mate(LINE_CURVE, 1),
+    "bertrand_mate(1e77 coordinates)": lambda p: cb.bertrand_mate(
+        BSplineCurve(**{**HX, "control_points": np.array(HX["control_points"]) * 1e77}), 1
+    ),
     "classify(None)": lambda p: cb.classify(None),
     "classify(c, samples=0)": lambda p: cb.classify(C, samples=0),
     "check_pair(a, b, samples=2.5)": lambda p: cb.check_pair(C, C, samples=2.5),

@@ -37,6 +37,7 @@ __all__ = [
     "positive",
     "positive_int",
     "require_defined_normals",
+    "require_finite",
     "resolve_parameters",
     "write_curve",
 ]
@@ -198,6 +199,13 @@ def require_defined_normals(frame: FrenetFrame, what: str) -> None:
                 f"{what}'s {name} is undefined or beyond the float range at t = "
                 f"{float(t[np.argmax(bad)])!r}; nothing written"
             )
+
+
+def require_finite(**values: float) -> None:
+    """Refuse a result whose reported numbers overflowed or came out NaN."""
+    for name, value in values.items():
+        if not np.isfinite(value):
+            raise RangeError(f"the {name.replace('_', ' ')} is {value}: refused, nothing written")
 
 
 def point(text: str) -> tuple[float, float, float]:

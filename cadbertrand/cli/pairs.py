@@ -19,6 +19,7 @@ from .common import (
     point,
     positive,
     require_defined_normals,
+    require_finite,
     resolve_parameters,
     write_curve,
 )
@@ -73,6 +74,7 @@ def _cmd_mate(args: argparse.Namespace) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # they are in the report
         mate, report = bertrand_mate(curve, args.distance, args.tol)
+    require_finite(max_deviation=report.max_deviation, max_normal_angle=report.max_normal_angle)
     write_curve(mate, out, "bertrand-mate")
     if args.json:
         print(dumps_json({**report.to_dict(), "output": out}))
