@@ -9,7 +9,6 @@ import numpy as np
 import cadbertrand as cb
 from cadbertrand import occ
 
-
 #: OCCT writes STEP reals to about 12 significant digits
 CLOSE = {"rtol": 1e-11, "atol": 1e-12}
 
