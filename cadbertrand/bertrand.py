@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, find_spans, leading_points_matrix
-from .checks import guarded, real_array, require_curve
+from .checks import fmt, guarded, real_array, require_curve
 from .curve import BSplineCurve
 from .errors import CurveError, DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -140,7 +140,7 @@ def pair_at(
     if template is not None:
         require_curve(template, "template")
     if at is None or not isinstance(at, (str, Real, np.number, Sequence, np.ndarray)):
-        raise ParameterError(f"at: give 'start', 'end', a number or a list of them, got {at!r}")
+        raise ParameterError(f"at: give 'start', 'end', a number or a list of them, got {fmt(at)}")
     theta, k, offset = real_array(theta, "theta"), real_array(k, "k"), real_array(offset, "offset")
     through = None if through is None else real_array(through, "through")
     if curve.degree < 2:
@@ -165,7 +165,8 @@ def pair_at(
     bad = np.flatnonzero(~frame.valid)
     if bad.size:
         raise DegenerateGeometryError(
-            f"the principal normal is undefined at t = {u[bad[0]]!r}: the curvature vanishes there"
+            f"the principal normal is undefined at t = {float(u[bad[0]])!r}: "
+            "the curvature vanishes there"
         )
     q0 = frame.point + offsets[:, None] * frame.normal if thr is None else thr
 

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .checks import require_real_array
+from .checks import fmt, require_real_array
 from .errors import CurveError
 
 __all__ = ["BSplineCurve"]
@@ -80,7 +80,7 @@ class BSplineCurve:
     def __post_init__(self) -> None:
         d = self.degree
         if isinstance(d, bool) or not isinstance(d, (int, np.integer)):
-            raise CurveError(f"degree must be an integer, got {d!r}")
+            raise CurveError(f"degree must be an integer, got {fmt(d)}")
         d = int(d)
         if d < 1:
             raise CurveError(f"degree must be at least 1, got {d}")

@@ -8,11 +8,16 @@ type. Cases that need root (device nodes made with mknod) are skipped otherwise.
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import json
 import os
+import shutil
 import socket
 import stat
+import subprocess
+import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +40,38 @@ HX = {  # a helix-like cubic: curvature and torsion nowhere zero
 }
 BIG = "1" + "0" * 400
 DEVICES = ("/dev/null", "/dev/full", "/dev/zero")
+
+
+def _private_devices() -> dict[str, str]:
+    """Where the cases find the null and the full device. As root: private nodes made
+    with mknod (the same devices, 1:3 and 1:7), so that a regression could only replace
+    those, never the machine's; otherwise the real ones, which only root can replace."""
+    if os.name != "posix" or os.geteuid() != 0:
+        return {"/dev/null": "/dev/null", "/dev/full": "/dev/full"}
+    folder = tempfile.mkdtemp(prefix="cadbertrand-devices-")
+    atexit.register(shutil.rmtree, folder, True)
+    nodes = {}
+    for name, minor in (("null", 3), ("full", 7)):
+        path = os.path.join(folder, name)
+        os.mknod(path, 0o666 | stat.S_IFCHR, os.makedev(1, minor))
+        nodes[f"/dev/{name}"] = path
+    try:  # a folder mounted nodev cannot open them: use the real ones then
+        os.close(os.open(nodes["/dev/null"], os.O_WRONLY))
+    except OSError:
+        return {"/dev/null": "/dev/null", "/dev/full": "/dev/full"}
+    return nodes
+
+
+DEV = _private_devices()
+
+
+def _devices(argv: list[str]) -> list[str]:
+    out = []
+    for a in argv:
+        for real, private in DEV.items():
+            a = a.replace(real, private)
+        out.append(a)
+    return out
 
 
 def _with(path: tuple, value: object) -> str:
@@ -158,7 +195,7 @@ def snapshot(folder: Path) -> dict[str, tuple]:
             key = str(p.relative_to(folder))
             content = _digest(p) if stat.S_ISREG(st.st_mode) else None
             out[key] = (st.st_mode, st.st_ino, st.st_size, st.st_mtime_ns, content)
-    for dev in DEVICES:
+    for dev in (*DEVICES, *DEV.values()):
         st = os.lstat(dev)
         out[dev] = (st.st_mode, st.st_ino, st.st_rdev)
     return out
@@ -167,6 +204,7 @@ def snapshot(folder: Path) -> dict[str, tuple]:
 def refuse(argv: list[str], folder: Path, capfd, monkeypatch) -> str:
     """Run the command line in ``folder``; assert a clean refusal; return the message."""
     monkeypatch.chdir(folder)
+    argv = _devices(argv)
     before = snapshot(folder)
     capfd.readouterr()
     try:
@@ -367,18 +405,33 @@ def test_device_nodes_are_never_replaced(argv, workdir, tmp_path, capfd, monkeyp
 
 def test_null_device_is_written_through(workdir, capfd, monkeypatch):
     monkeypatch.chdir(workdir)
-    before = os.stat("/dev/null")
-    assert main(["frame", "good.json", "-o", "/dev/null"]) == 0
+    null = DEV["/dev/null"]
+    before = os.stat(null)
+    assert main(["frame", "good.json", "-o", null]) == 0
     link = workdir / "null.json"
-    link.symlink_to("/dev/null")
+    link.symlink_to(null)
     try:
         assert main(["pair", "good.json", "--at", "0.3", "-o", "null.json"]) == 0
         assert link.is_symlink()
     finally:
         link.unlink()
-    after = os.stat("/dev/null")
+    after = os.stat(null)
     assert stat.S_ISCHR(after.st_mode) and after.st_ino == before.st_ino
     assert not [p for p in os.listdir(workdir) if ".cadbertrand-tmp-" in p]
+
+
+def test_a_link_to_standard_output_is_written_through(tmp_path):
+    """Like ``-o /dev/stdout``: the link (here a private one) stays, the text arrives."""
+    link = tmp_path / "stdout.json"
+    link.symlink_to("/proc/self/fd/1")
+    exe = Path(sys.executable).with_name("cadbertrand")
+    res = subprocess.run(
+        [str(exe), "frame", "example:paper-3.10", "--at", "0", "--json", "-o", str(link)],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)[0]["t"] == 0.0
+    assert link.is_symlink()
 
 
 def test_dash_prints_the_frames(workdir, capfd, monkeypatch):
@@ -405,6 +458,13 @@ API_CASES = {
     "load_curve(dict big int)": lambda p: cb.load_curve({**GOOD, "knots": [0] * 4 + [10**400] * 5}),
     "load_curve(dict None)": lambda p: cb.load_curve({**GOOD, "control_points": None}),
     "BSplineCurve(degree '3')": lambda p: BSplineCurve("3", GOOD["knots"], GOOD["control_points"]),
+    "BSplineCurve(degree np.float64)": lambda p: BSplineCurve(
+        np.float64(3.0), GOOD["knots"], GOOD["control_points"]
+    ),
+    "pair_at(c, np.float64 at an inflection)": lambda p: cb.pair_at(
+        BSplineCurve(3, [0] * 4 + [1] * 4, [[0, 0, 0], [1, 1, 0], [2, -1, 0], [3, 0, 0]]),
+        np.float64(0.5),
+    ),
     "BSplineCurve(points object)": lambda p: BSplineCurve(3, GOOD["knots"], [object()] * 5),
     "BSplineCurve(weights str)": lambda p: BSplineCurve(
         3, GOOD["knots"], GOOD["control_points"], "11111"
