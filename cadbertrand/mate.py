@@ -405,6 +405,12 @@ def bertrand_mate(
     check_per_span = count(check_per_span, "check_per_span", 2, 100_000)
     require_magnitude(curve, MATE_MAX_MAGNITUDE, "the mate", distance=number(distance, "distance"))
     size = max(curve.scale, abs(number(distance, "distance")))
+    span = max(curve.scale, np.finfo(float).tiny)
+    if angle_tol is None and not np.isfinite(100.0 * positive(tol, "tol") / span):
+        raise ParameterError(
+            f"tol {tol:g} is too large for a curve of size {curve.scale:.3g}: the default "
+            "angle tolerance (100 tol / size) overflows"
+        )
     if positive(tol, "tol") < 64 * np.finfo(float).eps * size:
         raise ParameterError(
             f"tol {tol:g} is below what float64 resolves at the size of the curve and the "

@@ -508,6 +508,10 @@ API_CASES = {
     "bertrand_mate(c, 1, check_per_span=0)": lambda p: cb.bertrand_mate(C, 1, check_per_span=0),
     "bertrand_mate('c', 1)": lambda p: cb.bertrand_mate("c", 1),
     "bertrand_mate(line, 1)": lambda p: cb.bertrand_mate(LINE_CURVE, 1),
+    "bertrand_mate(c, 1, tol=1e307)": lambda p: cb.bertrand_mate(BSplineCurve(**HX), 1, 1e307),
+    "tube(straight, 1e300)": lambda p: cb.tube(
+        BSplineCurve(3, [0] * 4 + [1] * 4, [[0, 0, 0], [1, 1, 1], [2, 2, 2], [3, 3, 3]]), 1e300
+    ),
     "bertrand_mate(1e77 coordinates)": lambda p: cb.bertrand_mate(
         BSplineCurve(**{**HX, "control_points": np.array(HX["control_points"]) * 1e77}), 1
     ),
