@@ -34,7 +34,7 @@ from .errors import (
 )
 
 __all__ = [
-    "MATE_MAX_MAGNITUDE",
+    "MAX_COORDINATE",
     "OCC_MAX_DEGREE",
     "count",
     "fmt",
@@ -272,9 +272,11 @@ def parameters(value: Any) -> NDArray[np.float64]:
     return real_array(value, "parameters")
 
 
-#: Largest coordinate (and distance) the mate's least-squares fit works with: beyond
-#: it LAPACK's scaling overflows (measured: 1e77 fails, 1e50 fits as well as 1).
-MATE_MAX_MAGNITUDE = 1e50
+#: Largest coordinate (and distance) the mate's least-squares fit and the pair check
+#: work with: beyond it LAPACK's scaling overflows and frames lose their normals
+#: (measured: at 1e77 the fit fails and a curve is "not a pair" with itself; at 1e50
+#: both work as at size 1).
+MAX_COORDINATE = 1e50
 
 
 def require_magnitude(curve: Any, limit: float, what: str, **values: float) -> None:

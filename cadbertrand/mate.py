@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from .bspline import evaluate
 from .checks import (
-    MATE_MAX_MAGNITUDE,
+    MAX_COORDINATE,
     count,
     guarded,
     number,
@@ -403,7 +403,7 @@ def bertrand_mate(
     require_curve(curve)
     max_refinements = count(max_refinements, "max_refinements", 0, 64)
     check_per_span = count(check_per_span, "check_per_span", 2, 100_000)
-    require_magnitude(curve, MATE_MAX_MAGNITUDE, "the mate", distance=number(distance, "distance"))
+    require_magnitude(curve, MAX_COORDINATE, "the mate", distance=number(distance, "distance"))
     size = max(curve.scale, abs(number(distance, "distance")))
     span = max(curve.scale, np.finfo(float).tiny)
     if angle_tol is None and not np.isfinite(100.0 * positive(tol, "tol") / span):

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bspline import evaluate
-from .checks import count, guarded, positive, require_curve
+from .checks import MAX_COORDINATE, count, guarded, positive, require_curve, require_magnitude
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -114,6 +114,8 @@ def check_pair(
     tol = positive(tol, "tol")
     samples = count(samples, "samples", 2, 1_000_000)
     angle_tol = positive(angle_tol, "angle_tol")
+    require_magnitude(a, MAX_COORDINATE, "check_pair")
+    require_magnitude(b, MAX_COORDINATE, "check_pair")
     if not (np.isfinite(tol) and tol > 0):
         raise ParameterError(f"tol must be a positive number, got {tol!r}")
     if samples < 2:

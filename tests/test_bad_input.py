@@ -285,6 +285,7 @@ NUMBER_CASES = [
     )],
     ["mate", "line.json", "--distance", "0.1", "-o", "new.json"],
     ["mate", "hx77.json", "--distance", "1", "-o", "new.json"],  # LAPACK would overflow
+    ["check", "hx77.json", "hx77.json"],  # would say "not a pair" (exit 1) of itself
     ["mate", "hx.json", "--distance", "1e60", "-o", "new.json"],
     ["mate", "hx.json", "--distance", "1", "--tol", "1e-300", "-o", "new.json"],
     ["mate", "good.json", "-o", "new.json"],
