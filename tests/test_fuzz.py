@@ -12,9 +12,13 @@ succeed or raise a :class:`~cadbertrand.errors.CadBertrandError`; anything else
 
 from __future__ import annotations
 
+import atexit
 import os
+import shutil
+import tempfile
 import warnings
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 from hypothesis import HealthCheck, given, settings
@@ -25,6 +29,8 @@ from cadbertrand import BSplineCurve, CadBertrandError
 
 from .conftest import curves
 
+OUT = Path(tempfile.mkdtemp(prefix="cadbertrand-fuzz-"))
+atexit.register(shutil.rmtree, OUT, True)
 EXAMPLES = int(os.environ.get("CADBERTRAND_FUZZ_EXAMPLES", "2000"))
 RANDOM = "CADBERTRAND_FUZZ_EXAMPLES" in os.environ
 
@@ -148,6 +154,20 @@ CALLS = {
          small(st.integers(0, 2))],
     ),
     "to_occ": (cb.to_occ, [some_curve]),
+    "to_occ_edge": (cb.to_occ_edge, [some_curve]),
+    "tube": (cb.tube, [maybe(st.sampled_from([GOOD, HELIXLIKE]), anything),
+                       small(st.floats(0.01, 0.2))]),
+    "bertrand_strip": (cb.bertrand_strip, [some_curve, some_curve]),
+    "save_curve": (
+        lambda c, name: cb.save_curve(c, OUT / name if isinstance(name, str) else name),
+        [some_curve, small(st.sampled_from(["c.json", "no/such/c.json", ""]))],
+    ),
+    "write_step": (
+        lambda shapes: cb.write_step(str(OUT / "s.step"), shapes),
+        [small(st.lists(st.tuples(small(st.just("c")),
+                                  maybe(good_curves.map(cb.to_occ_edge), anything)),
+                        min_size=1, max_size=2))],
+    ),
     "from_occ": (cb.from_occ, [maybe(good_curves.map(cb.to_occ_edge), anything)]),
 }
 
