@@ -12,11 +12,14 @@ from .bertrand import pair_at
 from .bspline import derivative_curve, derivatives, evaluate, insert_knot, split
 from .curve import BSplineCurve
 from .errors import (
+    ArgumentTypeError,
     CadBertrandError,
     CurveError,
     DegenerateGeometryError,
     InputFileError,
+    KernelError,
     ParameterError,
+    RangeError,
 )
 from .frenet import FrenetFrame, FrenetMethod, frenet
 from .mate import Classification, CurveKind, MateReport, MateResult, bertrand_mate, classify
@@ -30,6 +33,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "EXAMPLES",
+    "ArgumentTypeError",
     "BSplineCurve",
     "CadBertrandError",
     "Classification",
@@ -39,10 +43,12 @@ __all__ = [
     "FrenetFrame",
     "FrenetMethod",
     "InputFileError",
+    "KernelError",
     "MateReport",
     "MateResult",
     "PairCheck",
     "ParameterError",
+    "RangeError",
     "bertrand_mate",
     "bertrand_strip",
     "check_pair",
