@@ -261,7 +261,7 @@ NUMBER_CASES = [
     ["frame", "good.json", "--method", "bogus"],
     # check: counts and tolerances
     *[["check", "good.json", "good.json", "--samples", v] for v in (
-        "1", "0", "1e12", "100001", "9223372036854775808",
+        "1", "0", "1e12", "1e30", "100001", "9223372036854775808",
     )],
     *[["check", "good.json", "good.json", opt, v]
       for opt in ("--tol", "--angle-tol") for v in ("0", "-1", "nan", "inf", "1e308", "x")],
