@@ -19,6 +19,7 @@ import math
 import numbers
 import threading
 from collections.abc import Callable, Sequence
+from itertools import chain
 from typing import Any, ParamSpec, TypeVar
 
 import numpy as np
@@ -158,15 +159,23 @@ def require_kernel_degree(curve: Any) -> None:
         )
 
 
+_PLAIN = frozenset({int, float})
+
+
 def _leaves_ok(value: Any, depth: int) -> bool:
-    if isinstance(value, (list, tuple)):
-        if depth > 3:
-            return False
-        return all(_leaves_ok(v, depth + 1) for v in value)
     if isinstance(value, np.ndarray):
         return value.dtype.kind in "iuf"
-    t = type(value)
-    return t is float or t is int or _is_real_scalar(value)
+    if not isinstance(value, (list, tuple)):
+        return _is_real_scalar(value)
+    if depth > 3:
+        return False
+    kinds = set(map(type, value))
+    if kinds <= _PLAIN:  # the common case, checked at C speed
+        return True
+    if depth < 3 and kinds <= {list, tuple}:
+        if set(map(type, chain.from_iterable(value))) <= _PLAIN:
+            return True  # a list of rows of plain numbers (control points)
+    return all(_leaves_ok(v, depth + 1) for v in value)
 
 
 def require_real_array(
