@@ -15,9 +15,10 @@ Every writer (JSON, STEP, STL, PNG, the demo's folder) goes through this module:
 * Several files (``demo``) appear **all or none**: they are written into a staging
   folder beside the target, which is renamed to the target at the end.
 * Temporary files and staging folders are named ``.NAME.cadbertrand-tmp-PID-XXXX``
-  (``PID`` the writing process). Nothing of them survives a handled error; a process
-  killed outright (SIGKILL) can leave one behind, and the next write to the same
-  target removes those whose process is gone.
+  (``PID`` the writing process). Nothing of them survives a handled error, nor a
+  signal routed through :func:`interrupt` (the command line's SIGINT, SIGTERM,
+  SIGHUP); a process killed outright (SIGKILL) can leave one behind, and the next
+  write to the same target removes those whose process is gone.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ __all__ = [
     "TEMP_MARK",
     "Output",
     "check_output",
+    "interrupt",
     "staged_folder",
     "write_output",
 ]
@@ -180,6 +182,37 @@ def _stale_temps(folder: str, name: str) -> None:
                 os.unlink(stale)
 
 
+class _Hold:
+    """A signal that arrives while a temporary's name is not yet kept waits for it."""
+
+    depth = 0
+    pending: BaseException | None = None
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold signals routed through :func:`interrupt` while a temporary is created and its
+    name kept, so that the signal, raised as an exception, finds the name to remove.
+    (Blocking the signal is not enough: another thread of the process may take it.)"""
+    _Hold.depth += 1
+    try:
+        yield
+    finally:
+        _Hold.depth -= 1
+        if not _Hold.depth and _Hold.pending is not None:
+            exc, _Hold.pending = _Hold.pending, None
+            raise exc
+
+
+def interrupt(exc: BaseException) -> None:
+    """Raise ``exc`` (from a signal handler) now, or as soon as no temporary is being
+    created: then every temporary made so far is removed by the unwinding."""
+    if _Hold.depth:
+        _Hold.pending = exc
+        return
+    raise exc
+
+
 def _temp_prefix(name: str) -> str:
     return f".{name}{TEMP_MARK}{os.getpid()}-"
 
@@ -261,12 +294,11 @@ def write_output(
     else:
         folder, name = tempfile.gettempdir(), "output"
     suffix = suffix or Path(out.path).suffix
+    tmp = ""
     try:
-        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(name), suffix=suffix, dir=folder)
-    except OSError as exc:
-        raise InputFileError(f"{out.path}: cannot write ({exc.strerror})") from None
-    os.close(fd)
-    try:
+        with _signals_held():
+            fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(name), suffix=suffix, dir=folder)
+        os.close(fd)
         write(tmp)
         if out.kind == "file":
             # the target may have become something else since it was checked
@@ -280,8 +312,9 @@ def write_output(
     except OSError as exc:
         raise InputFileError(f"{out.path}: cannot write ({_reason(exc, folder)})") from None
     finally:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
+        if tmp:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
 
 
 @contextlib.contextmanager
@@ -306,11 +339,10 @@ def staged_folder(path: str | os.PathLike[str]) -> Iterator[Path]:
     if not os.path.isdir(parent):
         raise InputFileError(f"{target}: cannot write, no such directory {parent}")
     _stale_temps(parent, name)
+    stage = ""
     try:
-        stage = tempfile.mkdtemp(prefix=_temp_prefix(name), dir=parent)
-    except OSError as exc:
-        raise InputFileError(f"{target}: cannot write ({exc.strerror})") from None
-    try:
+        with _signals_held():
+            stage = tempfile.mkdtemp(prefix=_temp_prefix(name), dir=parent)
         yield Path(stage)
         umask = os.umask(0)
         os.umask(umask)
@@ -323,5 +355,5 @@ def staged_folder(path: str | os.PathLike[str]) -> Iterator[Path]:
     except OSError as exc:
         raise InputFileError(f"{target}: cannot write ({exc.strerror or exc})") from None
     finally:
-        if os.path.isdir(stage):
+        if stage and os.path.isdir(stage):
             shutil.rmtree(stage, ignore_errors=True)

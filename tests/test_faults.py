@@ -124,6 +124,29 @@ def test_sigkill_mid_export_leaves_old_or_complete(tmp_path, suffix, complete):
     assert temps(tmp_path) == [], outcomes
 
 
+def test_sigterm_mid_export_leaves_no_temporary(tmp_path):
+    """SIGTERM unwinds like an error: the old content stays and nothing is left."""
+    (tmp_path / "good.json").write_text(json.dumps(GOOD))
+    target = tmp_path / "out.step"
+    _old_content(target)
+    old = target.read_bytes()
+    proc = subprocess.Popen(
+        [str(EXE), "export", "good.json", "-o", target.name, "--tube", "0.02"],
+        cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 60
+    while proc.poll() is None and time.monotonic() < deadline and not temps(tmp_path):
+        time.sleep(0.0002)
+    seen = bool(temps(tmp_path))
+    proc.send_signal(signal.SIGTERM)
+    code = proc.wait()
+    assert temps(tmp_path) == []
+    data = target.read_bytes()
+    assert data == old or step_complete(target)
+    if seen and code != 0:  # it was stopped while writing
+        assert code == 128 + signal.SIGTERM and data == old
+
+
 def test_two_writers_of_one_target(tmp_path):
     (tmp_path / "good.json").write_text(json.dumps(GOOD))
     (tmp_path / "arc.json").write_text(json.dumps(ARC))

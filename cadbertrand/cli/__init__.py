@@ -9,6 +9,7 @@ one-line message on stderr, no traceback, no output file). JSON and
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import warnings
 from collections.abc import Sequence
@@ -17,6 +18,7 @@ import numpy as np
 
 from ..checks import translate
 from ..errors import CadBertrandError
+from ..outputs import interrupt
 from .common import Parser
 from .export import add_export_command
 from .frame import add_frame_command
@@ -99,6 +101,14 @@ def _refuse(command: str, exc: BaseException) -> None:
     print(f"cadbertrand {command}: error: {text}", file=sys.stderr)
 
 
+def _terminated(signum: int, frame: object) -> None:
+    """SIGTERM, SIGHUP (and SIGINT) unwind like an error: temporary files are removed."""
+    interrupt(KeyboardInterrupt() if signum == signal.SIGINT else SystemExit(128 + signum))
+
+
 def entry_point() -> None:  # pragma: no cover - the console script
     """The ``cadbertrand`` console script."""
+    for name in ("SIGTERM", "SIGHUP", "SIGINT"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), _terminated)
     sys.exit(main())
