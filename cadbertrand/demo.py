@@ -6,8 +6,8 @@
 2. build123d's ``Helix(pitch=5, height=20, radius=3)`` and its mate at distance 1,
    with tubes around both and the strip of common normals between them.
 
-Everything is written into one folder, all files or none: JSON curves, STEP (curves as named edges,
-tubes, strip), STL (tubes and strip) and a PNG.
+Everything is written into one folder, all files or none: JSON curves, STEP (curves
+as named edges, tubes, strip), STL (tubes and strip) and a PNG.
 """
 
 from __future__ import annotations
