@@ -34,11 +34,14 @@ from .cad.api import (
 )
 from .curve import BSplineCurve
 from .errors import (
+    ArgumentTypeError,
     CadBertrandError,
     CurveError,
     DegenerateGeometryError,
     InputFileError,
+    KernelError,
     ParameterError,
+    RangeError,
 )
 from .frenet import FrenetFrame, FrenetMethod
 from .mate import Classification, CurveKind, MateReport, MateResult
@@ -62,6 +65,7 @@ def __getattr__(name: str) -> Any:
 
 __all__ = [
     "EXAMPLES",
+    "ArgumentTypeError",
     "BSplineCurve",
     "BertrandMate",
     "BertrandTubes",
@@ -73,10 +77,12 @@ __all__ = [
     "FrenetFrame",
     "FrenetMethod",
     "InputFileError",
+    "KernelError",
     "MateReport",
     "MateResult",
     "PairCheck",
     "ParameterError",
+    "RangeError",
     "Tube",
     "WireMateReport",
     "bertrand_mate",

@@ -22,11 +22,13 @@ of a piece are then fixed linear combinations of the control points.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from numbers import Real
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, find_spans, leading_points_matrix
+from .checks import fmt, guarded, real_array, require_curve
 from .curve import BSplineCurve
 from .errors import CurveError, DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -80,6 +82,7 @@ def _through_points(through: ArrayLike | None, count: int) -> NDArray[np.float64
     return p
 
 
+@guarded
 def pair_at(
     curve: BSplineCurve,
     at: At | Sequence[At],
@@ -133,6 +136,13 @@ def pair_at(
         values, a template of other degree or knots, or contacts too close to be
         met together.
     """
+    require_curve(curve)
+    if template is not None:
+        require_curve(template, "template")
+    if at is None or not isinstance(at, (str, Real, np.number, Sequence, np.ndarray)):
+        raise ParameterError(f"at: give 'start', 'end', a number or a list of them, got {fmt(at)}")
+    theta, k, offset = real_array(theta, "theta"), real_array(k, "k"), real_array(offset, "offset")
+    through = None if through is None else real_array(through, "through")
     if curve.degree < 2:
         raise DegenerateGeometryError(
             f"a Bertrand pair at a point needs degree >= 2 (the curve has degree {curve.degree})"
@@ -155,7 +165,8 @@ def pair_at(
     bad = np.flatnonzero(~frame.valid)
     if bad.size:
         raise DegenerateGeometryError(
-            f"the principal normal is undefined at t = {u[bad[0]]!r}: the curvature vanishes there"
+            f"the principal normal is undefined at t = {float(u[bad[0]])!r}: "
+            "the curvature vanishes there"
         )
     q0 = frame.point + offsets[:, None] * frame.normal if thr is None else thr
 

@@ -24,14 +24,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .checks import guarded, positive, require_curve
 from .curve import BSplineCurve
 from .errors import CurveError, InputFileError
 from .frenet import frenet
 from .occ import quiet_kernel, to_occ, to_occ_edge
+from .shape_checks import require_deflection, require_shapes
 
 __all__ = ["bertrand_strip", "mesh_is_needed", "tube", "tube_along", "wire_of", "write_stl"]
 
 
+@guarded
 def tube(curve: BSplineCurve, radius: float) -> Any:
     """A solid tube of ``radius`` around ``curve`` (an OCP ``TopoDS_Solid``).
 
@@ -50,6 +53,7 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
 JOIN_ANGLE_TOL = 1e-3
 
 
+@guarded
 def tube_along(curves: Sequence[BSplineCurve], radius: float) -> Any:
     """One solid tube of ``radius`` along consecutive curves (a wire's edges, each
     running the way the wire does), the radius checked on every curve.
@@ -75,8 +79,8 @@ def tube_along(curves: Sequence[BSplineCurve], radius: float) -> Any:
 
 def _check_tube_radius(curve: BSplineCurve, radius: float) -> Any:
     """The frame at the start, after refusing radii the curve cannot carry."""
-    if not (np.isfinite(radius) and radius > 0):
-        raise CurveError(f"the tube radius must be a positive number, got {radius!r}")
+    require_curve(curve)
+    radius = positive(radius, "the tube radius", CurveError)
     start = frenet(curve, curve.domain[0])
     if not start.regular:
         raise CurveError(
@@ -128,6 +132,7 @@ def _sweep_circle(spine_parts: Sequence[Any], point: Any, tangent: Any, radius: 
     return shape
 
 
+@guarded
 def bertrand_strip(curve: BSplineCurve, mate: BSplineCurve) -> Any:
     """The ruled face between ``curve`` and ``mate`` by equal parameter (OCP ``TopoDS_Face``).
 
@@ -136,6 +141,8 @@ def bertrand_strip(curve: BSplineCurve, mate: BSplineCurve) -> Any:
     CurveError
         If the two curves do not share their parameter domain.
     """
+    require_curve(curve)
+    require_curve(mate, "mate")
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace
     from OCP.GeomFill import GeomFill
 
@@ -201,12 +208,16 @@ def mesh_is_needed(shapes: list[Any]) -> None:
     )
 
 
+@guarded
 def write_stl(path: str, shapes: list[Any], deflection: float) -> None:
     """Mesh ``shapes`` (linear ``deflection``, 0.2 rad angular) into one binary STL file.
 
     Written atomically: a temporary file beside ``path`` replaces it only when
     complete.
     """
+    require_shapes(shapes)
+    deflection = positive(deflection, "deflection")
+    require_deflection(shapes, deflection)
     from OCP.BRep import BRep_Builder
     from OCP.BRepMesh import BRepMesh_IncrementalMesh
     from OCP.StlAPI import StlAPI_Writer
