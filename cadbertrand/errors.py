@@ -14,6 +14,7 @@ __all__ = [
     "ArgumentTypeError",
     "CadBertrandError",
     "CurveError",
+    "CurveTypeError",
     "DegenerateGeometryError",
     "InputFileError",
     "KernelError",
@@ -48,6 +49,12 @@ class DegenerateGeometryError(CadBertrandError, ValueError):
 
 class ArgumentTypeError(CadBertrandError, TypeError):
     """An argument is of the wrong type (a string where a curve or a number belongs)."""
+
+
+class CurveTypeError(ArgumentTypeError, CurveError):
+    """What should be a curve (a BSplineCurve, an OCP curve or edge, a build123d or
+    CadQuery edge or wire) is an object of another kind: both a ``TypeError`` and a
+    :class:`CurveError`."""
 
 
 class RangeError(CadBertrandError, ValueError):

@@ -30,6 +30,7 @@ import numpy as np
 from .checks import guarded, require_curve, require_kernel_degree
 from .curve import BSplineCurve
 from .errors import CurveError, InputFileError
+from .outputs import check_output
 from .shape_checks import require_shapes
 
 __all__ = [
@@ -242,6 +243,7 @@ def write_step(path: str, shapes: list[tuple[Any, ...]], assembly: str | None = 
     name; repeated names are made distinct (``tube``, ``tube-2``).
     """
     require_shapes(shapes, named=True)
+    out = check_output(path)  # before any work, and before the path names the assembly
     from pathlib import Path
 
     from OCP.BRepBuilderAPI import BRepBuilderAPI_Copy
@@ -289,7 +291,7 @@ def write_step(path: str, shapes: list[tuple[Any, ...]], assembly: str | None = 
         if not ok:
             raise OSError(f"OpenCascade could not write {path}")
 
-    atomic_write(path, write)
+    atomic_write(out, write)
 
 
 def read_step_names(path: str) -> list[str]:

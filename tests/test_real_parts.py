@@ -518,6 +518,10 @@ def test_positions_on_random_splines_are_fractions_of_the_arc_length(points, fli
         edge = bd.Edge(edge.wrapped.Reversed())
     curve = cb.from_occ(edge)  # runs the way the edge does
     a, b = curve.domain
+    # The oracle's quadrature assumes a smooth |C'|: across a cusp (a spline that runs
+    # back along itself, speed 0) it loses digits, so such splines are left out.
+    speed = np.linalg.norm(cb.derivatives(curve, np.linspace(a, b, 401), 1)[1], axis=1)
+    assume(speed.min() > 1e-2 * speed.mean())
     total = gauss_arc_length(curve, b)
     t = brentq(lambda x: gauss_arc_length(curve, x) - u * total, a, b, xtol=1e-15)
     f = cb.frenet(edge, u)

@@ -496,15 +496,14 @@ def write_stl(path: str, shapes: Any, deflection: float) -> None:
     _write(path, [shape for _, shape, _ in _named(shapes)], deflection)
 
 
-def plot_curves(path: Any, curves: Sequence[Any], names: Sequence[str], **kwargs: Any) -> Any:
+def plot_curves(
+    path: Any, curves: Sequence[Any], names: Sequence[str] | None = None, **kwargs: Any
+) -> Any:
     """:func:`cadbertrand.plot.plot_curves` for curves of any world (edges drawn as
     their libraries walk them; a wire's edges one by one)."""
     from ..plot import plot_curves as _plot
 
-    flat: list[BSplineCurve] = []
-    for c in curves:
-        if isinstance(c, BSplineCurve):
-            flat.append(c)
-        else:
-            flat.append(as_path(c).single("plot_curves"))
-    return _plot(path, flat, list(names), **kwargs)
+    if isinstance(curves, (str, bytes)) or not isinstance(curves, Sequence):
+        return _plot(path, curves, names, **kwargs)  # refused there, with its message
+    flat = [c if isinstance(c, BSplineCurve) else as_path(c).single("plot_curves") for c in curves]
+    return _plot(path, flat, names, **kwargs)

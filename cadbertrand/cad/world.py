@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..curve import BSplineCurve
-from ..errors import CurveError, ParameterError
+from ..errors import CurveError, CurveTypeError, ParameterError
 
 __all__ = [
     "Path",
@@ -76,7 +76,7 @@ def world_of(obj: Any) -> World:
         return World.CADQUERY
     if "OCP" in roots:
         return World.OCC
-    raise CurveError(
+    raise CurveTypeError(
         f"cannot make a curve of a {type(obj).__name__}; expected a BSplineCurve, an OCP "
         "curve or edge, or a build123d or CadQuery edge or wire"
     )
