@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from itertools import pairwise
 from math import comb
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,6 +31,7 @@ __all__ = [
     "insert_knot",
     "leading_points_matrix",
     "left_piece",
+    "local_derivatives",
     "right_piece",
     "split",
 ]
@@ -148,35 +150,119 @@ def _basis_rows(
 _GROUP_MIN = 128
 
 
-def _homogeneous_derivatives(
-    curve: BSplineCurve, u: NDArray[np.float64], order: int
-) -> NDArray[np.float64]:
-    """``(order + 1, dim, m)``: derivatives of the (homogeneous) polynomial curve.
+# -- evaluation in coordinates local to each span ---------------------------------
+#
+# Every span ``[t_r, t_{r+1})`` is evaluated in its own frame: coordinates relative
+# to one of its control points ``b_ref`` and scaled by a power of two to unit size,
+# parameters scaled by a power of two to the domain's length, weights by a power of
+# two to the span's largest. Powers of two scale exactly, so nothing is lost, while
+# a curve far from the origin keeps the digits of its own size (``w b`` of a distant
+# point would round at the size of its distance), and coordinates near 1e77 or
+# 1e-100 and domains of length 1e-60 keep their squares and products finite.
 
-    The ``k``-th derivative is the basis of degree ``d - k`` times the derivative
-    control points ``b^(k)_{r-d} .. b^(k)_{r-k}`` (A3.2 of Piegl & Tiller). Many
-    parameters per span: grouped by span, where the control points are fixed and
-    each derivative is one small matrix product. Few: one vectorized pass with the
-    control points gathered per parameter. Products may sum in another order for
-    other block sizes, so a scalar and an array query agree to a few ulps, not
-    always bit for bit.
+
+class _SpanTable:
+    """Per-span local data of one curve (cached on the curve).
+
+    ``slot[r]`` is the row of span ``r``; row ``s`` holds the reference point
+    ``ref[s]`` ((3,) float), the exponent ``expo[s]`` such that a local coordinate
+    ``x`` means ``ref + x 2**expo``, and the derivative control points of the span
+    ``dcp[s, k, i]`` ((order + 1, d + 1, cols) float) in local units with the
+    parameter scaled by ``2**-pexp``. Columns: the homogeneous local points
+    (``w (b - b_ref)``, ``w``; only ``b - b_ref`` if integral), then two columns of
+    bounds, ``|D_k| (w |b - b_ref|)`` and ``|D_k| w``, where ``|D_k|`` is the
+    derivative-control-point map with its entries' absolute values (the entries of
+    a difference operator alternate in sign, so running the recursion with sums
+    instead of differences gives exactly ``|D_k|``).
+    """
+
+    def __init__(self, curve: BSplineCurve, order: int) -> None:
+        k, d = curve.knots, curve.degree
+        last = k.size - d - 2
+        spans = np.arange(d, last + 1)
+        spans = spans[k[spans] < k[spans + 1]]
+        self.slot = np.full(k.size, -1, dtype=np.intp)
+        self.slot[spans] = np.arange(spans.size)
+        idx = spans[:, None] - d + np.arange(d + 1)[None, :]  # (S, d + 1)
+        pts = curve.control_points
+        big = float(np.abs(pts).max())
+        gexp = int(np.frexp(big)[1]) if big > 0 else 0
+        g = np.ldexp(pts, -gexp)  # exact: every coordinate now below 1
+        # The reference point: the heaviest control point of the span (the point is
+        # drawn towards it, and its own term then carries no rounding), the middle
+        # one of an integral curve.
+        pick = d // 2 if curve.weights is None else np.argmax(curve.weights[idx], axis=1)
+        ref = g[spans - d + pick]
+        loc = g[idx] - ref[:, None, :]
+        size = np.abs(loc).max(axis=(1, 2))
+        sexp = np.where(size > 0, np.frexp(size)[1], 0).astype(np.intp)
+        loc = np.ldexp(loc, -sexp[:, None, None])
+        self.ref = np.ldexp(ref, gexp)  # the control point itself, exactly
+        self.expo = sexp + gexp
+        dist = np.sqrt(np.einsum("sij,sij->si", loc, loc))
+        if curve.weights is None:
+            w = np.ones(idx.shape)
+            cols = [loc, dist[..., None], w[..., None]]
+        else:
+            w = curve.weights[idx]
+            w = np.ldexp(w, -np.frexp(w.max(axis=1))[1][:, None])
+            cols = [loc * w[..., None], w[..., None], (dist * w)[..., None], w[..., None]]
+            self.loc, self.w = loc, w
+        level = np.concatenate(cols, axis=2)  # (S, d + 1, cols)
+        a, b = curve.domain
+        self.pexp = int(np.frexp(b - a)[1])
+        top = min(order, d)
+        nb = 2  # bound columns, last
+        self.dcp = np.zeros((spans.size, order + 1, d + 1, level.shape[2]))
+        self.dcp[:, 0] = level
+        for q in range(1, top + 1):
+            g0 = spans[:, None] - d + np.arange(d + 1 - q)[None, :]
+            den = np.ldexp(k[g0 + d + 1] - k[g0 + q], -self.pexp)
+            coef = ((d - q + 1) / den)[..., None]
+            new = np.empty((spans.size, d + 1 - q, level.shape[2]))
+            new[..., :-nb] = coef * (level[:, 1:, :-nb] - level[:, :-1, :-nb])
+            new[..., -nb:] = coef * (level[:, 1:, -nb:] + level[:, :-1, -nb:])
+            self.dcp[:, q, : d + 1 - q] = new
+            level = new
+        self.order = order
+
+
+def _span_table(curve: BSplineCurve, order: int) -> _SpanTable:
+    cache = curve.__dict__.setdefault("_span_cache", {})
+    key = max(order, 3)
+    if key not in cache:
+        cache[key] = _SpanTable(curve, key)
+    return cache[key]
+
+
+def _local_homogeneous(
+    curve: BSplineCurve, u: NDArray[np.float64], order: int
+) -> tuple[NDArray[np.float64], NDArray[np.intp], _SpanTable]:
+    """``(order + 1, cols, m)``: local homogeneous derivatives and bounds, the table row
+    of each parameter ((m,) int) and the table.
+
+    The ``k``-th derivative is the basis of degree ``d - k`` times the span's
+    derivative control points (A3.2 of Piegl & Tiller). Many parameters per span:
+    grouped by span, one small matrix product per derivative. Few: one vectorized
+    pass with the control points gathered per parameter.
     """
     d = curve.degree
     top = min(order, d)
-    dcp = _cached_dcp(curve, order)
+    table = _span_table(curve, order)
     span = find_spans(curve, u)
-    dim = curve.homogeneous.shape[1]
-    out = np.zeros((order + 1, dim, u.size))
+    slot = table.slot[span]
+    cols = table.dcp.shape[3]
+    out = np.zeros((order + 1, cols, u.size))
     if u.size < _GROUP_MIN * np.unique(span).size:
         for c0 in range(0, u.size, _BLOCK):
             sl = slice(c0, c0 + _BLOCK)
             rows = _basis_rows(curve.knots, d, u[sl], span[sl], d - top)
-            first = span[sl] - d
+            s = slot[sl]
             for k in range(top + 1):
-                basis, acc = rows[top - k], out[k, :, sl]
+                basis, acc, dk = rows[top - k], out[k, :, sl], table.dcp[:, k]
                 for j in range(d - k + 1):
-                    acc += dcp[k][first + j].T * basis[j]
-        return out
+                    acc += dk[s, j].T * basis[j]
+        return out, slot, table
     perm = None
     if u.size > 1 and np.any(span[1:] < span[:-1]):
         perm = np.argsort(span, kind="stable")
@@ -184,24 +270,186 @@ def _homogeneous_derivatives(
     cuts = np.r_[0, np.flatnonzero(np.diff(span)) + 1, u.size]
     for lo, hi in pairwise(cuts.tolist()):
         r = int(span[lo])
+        s = int(table.slot[r])
         for c0 in range(lo, hi, _BLOCK):
             c1 = min(c0 + _BLOCK, hi)
             rows = _basis_rows(curve.knots, d, u[c0:c1], span[lo : lo + 1], d - top)
             for k in range(top + 1):
-                np.matmul(dcp[k][r - d : r - k + 1].T, rows[top - k], out=out[k, :, c0:c1])
+                np.matmul(table.dcp[s, k, : d - k + 1].T, rows[top - k], out=out[k, :, c0:c1])
     if perm is not None:
         unsorted = np.empty_like(out)
         unsorted[:, :, perm] = out
         out = unsorted
+    return out, slot, table
+
+
+def _basis_derivatives(
+    knots: NDArray[np.float64], d: int, u: NDArray[np.float64], span: NDArray[np.intp], pexp: int
+) -> list[NDArray[np.float64]]:
+    """``N^(k)`` for k = 0..3 of the span's degree-``d`` basis functions, each (d + 1, m),
+    with the parameter scaled by ``2**-pexp``.
+
+    ``N_{j,p}^(k) = p (N_{j,p-1}^(k-1) / (t_{j+p} - t_j)
+    - N_{j+1,p-1}^(k-1) / (t_{j+p+1} - t_{j+1}))``, applied ``k`` times to the basis of
+    degree ``d - k`` (Piegl & Tiller eq. 2.9).
+    """
+    top = min(3, d)
+    rows = _basis_rows(knots, d, u, span, d - top)
+    out = [rows[top]]
+    last = knots.size - 1
+    for k in range(1, 4):
+        if k > top:
+            out.append(np.zeros_like(rows[top]))
+            continue
+        v = rows[top - k]  # degree d - k
+        for p in range(d - k + 1, d + 1):
+            # degree p from degree p - 1: j = r - p + s, s = 0..p
+            j = span[None, :] - p + np.arange(p + 1)[:, None]
+            lo = np.ldexp(knots[np.minimum(j + p, last)] - knots[j], -pexp)
+            hi = np.ldexp(
+                knots[np.minimum(j + p + 1, last)] - knots[np.minimum(j + 1, last)], -pexp
+            )
+            new = np.zeros((p + 1, u.size))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                new[1:] += np.where(lo[1:] > 0, v / lo[1:], 0.0)
+                new[:-1] -= np.where(hi[:-1] > 0, v / hi[:-1], 0.0)
+            v = p * new
+        out.append(v)
     return out
 
 
-def _cached_dcp(curve: BSplineCurve, order: int) -> list[NDArray[np.float64]]:
-    cache = curve.__dict__.setdefault("_dcp_cache", {})
-    key = min(order, curve.degree)
-    if key not in cache:
-        cache[key] = derivative_control_points(curve.homogeneous, curve.knots, curve.degree, key)
-    return cache[key]
+def _reduce(
+    x: NDArray[np.float64], by: NDArray[np.float64], pivot: NDArray[np.intp]
+) -> NDArray[np.float64]:
+    """``x - (x_pivot / by_pivot) by`` per column, the pivot entry set to exactly zero."""
+    cols = np.arange(x.shape[1])
+    piv = by[pivot, cols]
+    ok = piv != 0
+    f = np.divide(x[pivot, cols], piv, out=np.zeros(x.shape[1]), where=ok)
+    y = x - f * by
+    y[pivot[ok], cols[ok]] = 0.0
+    return y
+
+
+def _rational_frame_terms(
+    curve: BSplineCurve, u: NDArray[np.float64], span: NDArray[np.intp], table: _SpanTable
+) -> tuple[NDArray[np.float64], ...]:
+    """``c, C', D2, D3, m1, m2`` ((3, m) and (m,)) of a rational curve in local units,
+    ``D2`` reduced against ``C'`` and ``D3`` against both, in the coefficients of
+    ``q_j = b_j - C``.
+
+    With ``a_j, b_j, c_j = N_j^(k) w_j / w`` (k = 1, 2, 3): ``C' = sum a_j q_j``,
+    ``D2 = sum b_j q_j``, ``D3 = sum c_j q_j``. ``b`` is reduced by ``a`` at the pivot
+    ``j1`` (the largest ``|a_j q_j|``), ``c`` by ``a`` at ``j1`` and by the reduced
+    ``b`` at its own pivot: the pivot terms are then exactly zero instead of rounding
+    noise, and ``C' x D2`` and ``det(C', D2, D3)`` are unchanged in exact arithmetic.
+    It matters where a heavy weight makes ``C'``, ``D2`` and ``D3`` nearly parallel:
+    at a clamped start with ``w_1 >> w_0`` the binormal part of ``D3`` comes from
+    ``b_3`` alone and is otherwise swamped by the rounding of the terms along
+    ``b_1 - b_0``. ``m1``, ``m2``: ``sum |a_j| |q_j|`` and ``sum |b_j| |q_j|`` (reduced).
+    """
+    d = curve.degree
+    slot = table.slot[span]
+    out = [np.empty((3, u.size)) for _ in range(4)] + [np.empty(u.size), np.empty(u.size)]
+    for c0 in range(0, u.size, _BLOCK):
+        sl = slice(c0, c0 + _BLOCK)
+        g = _basis_derivatives(curve.knots, d, u[sl], span[sl], table.pexp)
+        w = table.w[slot[sl]].T  # (d + 1, m)
+        loc = table.loc[slot[sl]].transpose(1, 2, 0)  # (d + 1, 3, m)
+        nw = [gk * w for gk in g]
+        wsum = nw[0].sum(axis=0)
+        # normalized first (w / w is exactly 1), so that a point at a clamped end is
+        # exactly its control point
+        p = np.einsum("jm,jim->im", nw[0] / wsum, loc)
+        q = loc - p[None]
+        qn = np.sqrt(np.einsum("jim,jim->jm", q, q))
+        a, b, c = nw[1] / wsum, nw[2] / wsum, nw[3] / wsum
+        j1 = np.argmax(np.abs(a) * qn, axis=0)
+        b = _reduce(b, a, j1)
+        c = _reduce(c, a, j1)
+        c = _reduce(c, b, np.argmax(np.abs(b) * qn, axis=0))
+        out[0][:, sl] = p
+        out[1][:, sl] = np.einsum("jm,jim->im", a, q)
+        out[2][:, sl] = np.einsum("jm,jim->im", b, q)
+        out[3][:, sl] = np.einsum("jm,jim->im", c, q)
+        out[4][sl] = np.einsum("jm,jm->m", np.abs(a), qn)
+        out[5][sl] = np.einsum("jm,jm->m", np.abs(b), qn)
+    return tuple(out)
+
+
+class LocalDerivatives(NamedTuple):
+    """Derivatives in span-local units (see :func:`local_derivatives`).
+
+    ``ref`` (3, m) and ``expo`` (m,) int place the point: ``C = ref + c[0] 2**expo``;
+    ``C^(k) = c[k] 2**(expo - k pexp)``. ``d2``, ``d3`` ((3, m)) are the reduced
+    second and third derivatives, ``m1``, ``m2`` ((m,)) the rounding scales of the
+    first and second derivatives, all in the same local units as ``c[k]``.
+    """
+
+    ref: NDArray[np.float64]
+    expo: NDArray[np.intp]
+    pexp: int
+    c: NDArray[np.float64]
+    d2: NDArray[np.float64]
+    d3: NDArray[np.float64]
+    m1: NDArray[np.float64]
+    m2: NDArray[np.float64]
+
+
+def local_derivatives(
+    curve: BSplineCurve, u: NDArray[np.float64], order: int = 3, frame: bool = False
+) -> LocalDerivatives:
+    """Point and derivatives at checked ``u`` ((m,) float) in coordinates local to the span.
+
+    Rational curves, with ``A`` the homogeneous numerator of the shifted points and
+    ``c = C - b_ref``: ``c = A / w``, ``C' = (A' - w' c) / w``,
+    ``C'' = (A'' - 2 w' C' - w'' c) / w``,
+    ``C''' = (A''' - 3 w' C'' - 3 w'' C' - w''' c) / w`` (Leibniz). The terms along
+    ``C'`` and ``C''`` cancel in ``C' x C''`` and ``det(C', C'', C''')`` but their
+    rounding does not, so those are formed from the reduced derivatives
+    ``D2 = (A'' - w'' c) / w`` and ``D3 = (A''' - w''' c) / w``, with
+    ``C' x C'' = C' x D2`` and ``det(C', C'', C''') = det(C', D2, D3)`` exactly.
+    For integral curves ``D2 = C''`` and ``D3 = C'''``.
+
+    ``m_k = sum_j |N_j^(k)| w_j |b_j - C| / w`` over the span's basis functions
+    (bounded above through ``|D_k|``, see :class:`_SpanTable`) is what rounding of
+    the data and of the sums can put into ``C^(k)``, in units of the unit roundoff.
+    """
+    order = max(order, 2)
+    h, slot, table = _local_homogeneous(curve, u, order)
+    rational = curve.weights is not None
+    dim = 3
+    a = h[:, :dim]
+    p, q = h[:, -2], h[:, -1]
+    c = np.empty((order + 1, 3, u.size))
+    if not rational:
+        c[:] = a
+        c0 = a[0]
+        d2 = c[2]
+        d3 = c[3] if order >= 3 else np.zeros_like(c0)
+        dist = np.sqrt(np.einsum("im,im->m", c0, c0))
+        m1 = p[1] + dist * q[1]
+        m2 = p[2] + dist * q[2]
+    else:
+        w = h[:, dim]
+        inv = 1.0 / w[0]
+        c0 = a[0] * inv
+        c[0] = c0
+        for k in range(1, order + 1):
+            v = a[k].copy()
+            for i in range(1, k + 1):
+                v -= comb(k, i) * w[i] * c[k - i]
+            c[k] = v * inv
+        d2 = (a[2] - w[2] * c0) * inv
+        d3 = (a[3] - w[3] * c0) * inv if order >= 3 else np.zeros_like(c0)
+        dist = np.sqrt(np.einsum("im,im->m", c0, c0))
+        m1 = (p[1] + dist * q[1]) * inv
+        m2 = (p[2] + dist * q[2]) * inv
+        if frame:
+            c[0], c[1], d2, d3, m1, m2 = _rational_frame_terms(
+                curve, u, find_spans(curve, u), table
+            )
+    return LocalDerivatives(table.ref[slot].T, table.expo[slot], table.pexp, c, d2, d3, m1, m2)
 
 
 def component_derivatives(
@@ -210,18 +458,14 @@ def component_derivatives(
     """``(order + 1, 3, m)``: ``C .. C^(order)`` by coordinate rows, at checked ``u`` ((m,)).
 
     The layout the frame assembly works in; :func:`derivatives` is the public form.
-    Rational curves: the Leibniz rule on the homogeneous derivatives.
+    Computed by :func:`local_derivatives` and taken back to the curve's coordinates
+    (exactly, by powers of two; a value too large for a float comes back infinite).
     """
-    h = _homogeneous_derivatives(curve, u, order)
-    if curve.weights is None:
-        return h
-    a, w = h[:, :3], h[:, 3]
+    loc = local_derivatives(curve, u, order)
     out = np.empty((order + 1, 3, u.size))
-    for k in range(order + 1):
-        v = a[k].copy()
-        for i in range(1, k + 1):
-            v -= comb(k, i) * w[i] * out[k - i]
-        out[k] = v / w[0]
+    out[0] = loc.ref + np.ldexp(loc.c[0], loc.expo)
+    for k in range(1, order + 1):
+        out[k] = np.ldexp(loc.c[k], loc.expo - k * loc.pexp)
     return out
 
 

@@ -16,18 +16,24 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .bspline import check_parameters, component_derivatives
+from .bspline import check_parameters, local_derivatives
 from .curve import BSplineCurve
+from .errors import DegenerateGeometryError
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
-#: Sine of the angle between C' and C'' below which the normal counts as undefined.
-#: The normal's angular rounding error is about machine epsilon divided by this
-#: sine, so 1e-10 keeps every reported normal within about 1e-6 rad of the truth.
-DEFAULT_CURVATURE_RTOL = 1e-10
-#: Speed ``|C'|`` times the domain length, relative to the curve's size, below which
-#: the speed counts as zero.
-DEFAULT_SPEED_RTOL = 1e-12
+#: Largest angle (rad) by which rounding may move a reported normal: the normal is
+#: undefined where ``u (M2 + |C''| M1 / |C'|)``, what rounding can put into the part
+#: of ``C''`` perpendicular to ``C'``, exceeds this times that part (``u`` the unit
+#: roundoff, ``M_k = sum_j |N_j^(k)| w_j |b_j - C| / w`` over the span's basis
+#: functions). A straight run (``C''`` pure rounding noise) and a numerical
+#: inflection fail it; a well-posed point passes with many digits to spare.
+DEFAULT_CURVATURE_RTOL = 1e-6
+#: Largest angle (rad) by which rounding may move a reported tangent: the speed counts
+#: as zero where ``u M1`` exceeds this times ``|C'|``.
+DEFAULT_SPEED_RTOL = 1e-6
+#: Unit roundoff of float64.
+_U = 2.0**-53
 
 
 class FrenetMethod(enum.Enum):
@@ -88,32 +94,42 @@ class FrenetFrame:
         return out
 
 
-def frame_from_components(
+def _assemble(
     t: NDArray[np.float64],
-    d: NDArray[np.float64],
-    scale: float,
-    domain_length: float,
-    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
+    point: NDArray[np.float64],
+    c1: NDArray[np.float64],
+    d2: NDArray[np.float64],
+    d3: NDArray[np.float64],
+    m1: NDArray[np.float64],
+    m2: NDArray[np.float64],
+    expo: NDArray[np.intp] | int,
+    pexp: int,
+    curvature_rtol: float,
+    speed_rtol: float = DEFAULT_SPEED_RTOL,
 ) -> FrenetFrame:
-    """Assemble the apparatus from ``d``: (4, 3, m) float, coordinate rows of the point
-    and derivatives 1-3.
+    """The apparatus from local derivatives (rows (3, m); see
+    :func:`cadbertrand.bspline.local_derivatives`).
 
-    One pass of plain arithmetic per quantity on contiguous rows; then the
-    undefined entries are marked and blanked.
+    ``T = C'/|C'|``, ``B = C' x D2 / |C' x D2|``, ``N = B x T``,
+    ``kappa = |C' x D2| / |C'|^3``, ``tau = det(C', D2, D3) / |C' x D2|^2``, in local
+    units and then scaled back exactly (``kappa`` and ``tau`` by ``2**-expo``, the
+    speed by ``2**(expo - pexp)``). Regular where ``u m1 <= speed_rtol |C'|``; valid
+    where also ``u (m2 |C'| + |D2| m1) <= curvature_rtol |C' x D2|``.
     """
-    (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = d[1], d[2], d[3]
+    (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = c1, d2, d3
     speed = np.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
     acc = np.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
     cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
     cn2 = cx * cx + cy * cy + cz * cz
     cn = np.sqrt(cn2)
-    regular = speed * domain_length > DEFAULT_SPEED_RTOL * max(scale, np.finfo(float).tiny)
-    valid = regular & (cn > curvature_rtol * speed * acc)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    regular = (speed > 0) & (_U * m1 <= speed_rtol * speed)
+    valid = regular & (cn > 0) & (_U * (m2 * speed + acc * m1) <= curvature_rtol * cn)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         tx, ty, tz = x1 / speed, y1 / speed, z1 / speed
         bx, by, bz = cx / cn, cy / cn, cz / cn
-        kappa = cn / (speed * speed * speed)
-        torsion = (cx * x3 + cy * y3 + cz * z3) / cn2
+        kappa = np.ldexp(cn / (speed * speed * speed), -expo)
+        torsion = np.ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -expo)
+        speed = np.ldexp(speed, expo - pexp)
     tangent = np.stack([tx, ty, tz], axis=1)
     binormal = np.stack([bx, by, bz], axis=1)
     normal = np.stack([by * tz - bz * ty, bz * tx - bx * tz, bx * ty - by * tx], axis=1)
@@ -125,8 +141,61 @@ def frame_from_components(
         kappa[bad & regular] = 0.0
         kappa[~regular] = np.nan
         tangent[~regular] = np.nan
-    point = np.ascontiguousarray(d[0].T)
+    finite = np.isfinite(speed[regular]).all() and np.isfinite(kappa[valid] * torsion[valid]).all()
+    if not finite or np.any(speed[regular] == 0) or np.any(kappa[valid] == 0):
+        raise DegenerateGeometryError(
+            "the curve's size and parameter range are too far apart in magnitude: its speed, "
+            "curvature or torsion is not representable as a float"
+        )
     return FrenetFrame(t, point, tangent, normal, binormal, kappa, torsion, speed, valid, regular)
+
+
+def frame_from_components(
+    t: NDArray[np.float64],
+    d: NDArray[np.float64],
+    scale: float,
+    domain_length: float,
+    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
+) -> FrenetFrame:
+    """Assemble the apparatus from ``d``: (4, 3, m) float, coordinate rows of the point
+    and derivatives 1-3 of any curve (not necessarily a B-spline).
+
+    Only the rounding of the given values is known here, so ``M1 = |C'|`` and
+    ``M2 = |C''|``; the speed also counts as zero where
+    ``|C'| domain_length <= 1e-12 scale``.
+    """
+    speed = np.sqrt(np.einsum("im,im->m", d[1], d[1]))
+    acc = np.sqrt(np.einsum("im,im->m", d[2], d[2]))
+    frame = _assemble(
+        t, np.ascontiguousarray(d[0].T), d[1], d[2], d[3], speed, acc, 0, 0, curvature_rtol
+    )
+    slow = frame.regular & ~(speed * domain_length > 1e-12 * max(scale, np.finfo(float).tiny))
+    if slow.any():
+        for name in ("normal", "binormal", "tangent"):
+            getattr(frame, name)[slow] = np.nan
+        frame.torsion[slow] = np.nan
+        frame.curvature[slow] = np.nan
+        frame.valid[slow] = False
+        frame.regular[slow] = False
+    return frame
+
+
+def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
+    """The default path: local derivatives (:func:`local_derivatives`) assembled."""
+    loc = local_derivatives(curve, u, 3, frame=True)
+    point = (loc.ref + np.ldexp(loc.c[0], loc.expo)).T
+    return _assemble(
+        u,
+        np.ascontiguousarray(point),
+        loc.c[1],
+        loc.d2,
+        loc.d3,
+        loc.m1,
+        loc.m2,
+        loc.expo,
+        loc.pexp,
+        curvature_rtol,
+    )
 
 
 def _freeze(frame: FrenetFrame) -> FrenetFrame:
@@ -162,7 +231,9 @@ def frenet(
         ``"derivatives"`` (default, vectorized) or ``"closed-form"`` (the seed's
         Thms 3.3-3.5, corrected; a per-parameter reference path).
     curvature_rtol : float
-        The normal is undefined where ``|C' x C''| <= curvature_rtol |C'| |C''|``.
+        The largest angle (rad) by which rounding may move a reported normal; the
+        normal is undefined where it could move more (see
+        :data:`DEFAULT_CURVATURE_RTOL`).
 
     Returns
     -------
@@ -172,13 +243,11 @@ def frenet(
     method = FrenetMethod(method)
     scalar = np.ndim(t) == 0
     u = check_parameters(curve, t).copy()  # the frame owns (and freezes) its t
-    a, b = curve.domain
     if method is FrenetMethod.CLOSED_FORM:
         from .closed_form import frenet_closed_form
 
         frame = frenet_closed_form(curve, u, curvature_rtol)
     else:
-        d = component_derivatives(curve, u, 3)
-        frame = frame_from_components(u, d, curve.scale, b - a, curvature_rtol)
+        frame = _frame(curve, u, curvature_rtol)
     frame = _freeze(frame)
     return _unwrap(frame) if scalar else frame
