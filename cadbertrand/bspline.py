@@ -203,6 +203,7 @@ class _SpanTable:
         if curve.weights is None:
             w = np.ones(idx.shape)
             cols = [loc, dist[..., None], w[..., None]]
+            self.loc, self.w = loc, None
         else:
             w = curve.weights[idx]
             w = np.ldexp(w, -np.frexp(w.max(axis=1))[1][:, None])

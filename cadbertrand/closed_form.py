@@ -10,15 +10,22 @@
   ``b_{n-3} - b_{n-2}`` and ``(b_n - b_{n-1}) x (b_{n-1} - b_{n-2})``).
 * The apparatus at any other ``t*``: Thm 3.5 through subdivision, with **erratum E3**
   mended: Thm 3.3 is applied to the right-hand piece, whose knot vector
-  ``[t*]*(d+1), t_{r+1}, ..`` is the one the knot differences must be read in.
-  Past the middle of a span the left-hand piece and Thm 3.4 are used instead (same
-  values, better conditioning; see ``_piece``).
+  ``[t*]*(d+1), t_{r+1}, ..`` is the one the knot differences must be read in, or
+  Thm 3.4 to the left-hand piece, whichever is better conditioned (see ``_side``).
 
-For rational curves the control-point forms of Thms 3.3/3.4 do not hold; there the
-end derivatives of Thms 2.6, 3.1, 3.2 are taken of the weighted points ``(w b, w)``
-and divided out by the quotient rule, and the apparatus follows from them.
-An unclamped end is first clamped by subdivision, so every ``t`` in the domain is
-covered. This is a per-parameter reference path; :func:`cadbertrand.frenet`'s
+Rational curves: the same forms with weight factors (a rational curve's first
+derivatives at a clamped start are those of the homogeneous curve divided out, and
+``C' x C''`` and ``det(C', C'', C''')`` keep only the terms of ``b_1 - b_0``,
+``b_2 - b_1``, ``b_3 - b_2``): ``kappa`` gains ``w_0 w_2 / w_1^2`` and ``tau``
+``w_0 w_3 / (w_1 w_2)`` (mirrored at the end); ``T``, ``B`` are unchanged.
+
+Each piece is cut from the span's own control points in the span's local
+coordinates (relative to a control point, scaled by a power of two; see
+:func:`cadbertrand.bspline.local_derivatives`), so distant and extreme curves keep
+their digits. ``N`` is formed as ``B x T``, the unit vector the printed normal of
+Thms 3.3/3.4 equals, without its ``1/tan Phi`` cancellation. Which parameters have
+a normal (``valid``) is decided by the default path's rounding-aware test, shared
+with it. This is a per-parameter reference path; :func:`cadbertrand.frenet`'s
 default vectorized path is the fast one.
 """
 
@@ -27,9 +34,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .bspline import left_piece, right_piece
+from .bspline import _span_table, _SpanTable, find_spans, left_piece, right_piece
 from .curve import BSplineCurve
-from .frenet import FrenetFrame, frame_from_components
+from .frenet import FrenetFrame, _frame
 
 __all__ = ["end_derivatives", "frenet_at_end", "frenet_at_start", "frenet_closed_form"]
 
@@ -97,26 +104,45 @@ def _dehomogenize(h: tuple[Vec, Vec, Vec, Vec], rational: bool) -> NDArray[np.fl
     return np.array([c0, c1, c2, c3])
 
 
-def _piece(curve: BSplineCurve, t: float) -> tuple[BSplineCurve, bool]:
-    """A piece of ``curve`` clamped at ``t`` and whether ``t`` is its end (else its start).
+def _side(curve: BSplineCurve, t: float) -> tuple[int, bool]:
+    """The span ``r`` whose polynomial gives the apparatus at ``t``, and whether ``t`` is
+    cut as the end of a left-hand piece (else the start of a right-hand one).
 
-    Inside a span the piece on the side of the longer part of the span is taken:
-    the piece's control points near ``t`` are spaced like its first knot interval,
-    and derivatives read from them lose about ``eps / h**k`` for an interval ``h``,
-    so Thm 3.5's right-hand piece alone is ill-conditioned just before a knot.
-    Both sides give the same derivatives there (the curve is polynomial on the span).
-    At a knot the right-hand piece is taken (the right-hand limit, as OCCT).
+    The closed forms read the piece's first knot intervals, and lose about
+    ``eps / h**k`` for a first interval ``h``: the side with the longer interval is
+    taken. Inside a span both sides give the same values (one polynomial); at an
+    interior knot of multiplicity ``s`` only if the curve is ``C^3`` there
+    (``d - s >= 3``), else the right-hand limit is taken, as on the default path
+    (the left-hand one at the domain's end).
     """
+    k, d = curve.knots, curve.degree
     a, b = curve.domain
+    span = int(find_spans(curve, np.array([t]))[0])
+    lo, hi = float(k[span]), float(k[span + 1])
     if t == b:
-        return (curve if curve.clamped_end else left_piece(curve, t)), True
-    if t == a:
-        return (curve if curve.clamped_start else right_piece(curve, t)), False
-    k = curve.knots
-    r = int(np.searchsorted(k, t, side="right") - 1)
-    if k[r] != t and t - k[r] > k[r + 1] - t:
-        return left_piece(curve, t), True
-    return right_piece(curve, t), False
+        return span, True
+    if lo < t:
+        return span, t - lo > hi - t
+    if t == a or d - int(np.count_nonzero(k == t)) < 3:
+        return span, False
+    prev = span - 1
+    while k[prev] == k[prev + 1]:
+        prev -= 1
+    if t - float(k[prev]) > hi - t:
+        return prev, True
+    return span, False
+
+
+def _span_curve(curve: BSplineCurve, r: int, table: _SpanTable) -> tuple[BSplineCurve, int, float]:
+    """Span ``r`` as a curve of its own in local units, its coordinate exponent and the
+    knot shift: control points ``b_{r-d}..b_r`` relative to the span's reference point
+    scaled by ``2**-expo``, knots ``t_{r-d}..t_{r+d+1}`` less ``t_r``."""
+    d = curve.degree
+    s = int(table.slot[r])
+    shift = float(curve.knots[r])
+    knots = np.ldexp(curve.knots[r - d : r + d + 2] - shift, -table.pexp)
+    piece = BSplineCurve(d, knots, table.loc[s], table.w[s] if table.w is not None else None)
+    return piece, int(table.expo[s]), shift
 
 
 def end_derivatives(curve: BSplineCurve, at_end: bool) -> NDArray[np.float64]:
@@ -132,13 +158,22 @@ def _angle(u: Vec, v: Vec) -> float:
     return float(np.arctan2(np.linalg.norm(np.cross(u, v)), np.dot(u, v)))
 
 
+def _weights(curve: BSplineCurve, idx: list[int]) -> list[float]:
+    if curve.weights is None:
+        return [1.0] * len(idx)
+    return [float(curve.weights[i]) if 0 <= i < curve.n_control_points else 1.0 for i in idx]
+
+
 def frenet_at_start(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
-    """Seed Thm 3.3 at ``t_d`` of a clamped, integral curve: ``T, N, B, kappa, tau``.
+    """Seed Thm 3.3 at ``t_d`` of a clamped curve: ``T, N, B, kappa, tau``.
 
     Erratum E1: ``kappa`` carries ``(t_{d+1} - t_1)**2``, not the printed first power.
-    The result is NaN where ``Phi = 0`` (the normal is undefined).
+    Rational curves: ``kappa`` times ``w_0 w_2 / w_1^2``, ``tau`` times
+    ``w_0 w_3 / (w_1 w_2)``. ``N = B x T``. The result is NaN where ``Phi = 0``
+    (the normal is undefined).
     """
     b, t, d = curve.control_points, curve.knots, curve.degree
+    w0, w1, w2, w3 = _weights(curve, [0, 1, 2, 3])
     u1 = b[1] - b[0]
     u2 = b[2] - b[1] if len(b) > 2 else np.zeros(3)
     u3 = b[3] - b[2] if len(b) > 3 else np.zeros(3)
@@ -148,7 +183,7 @@ def frenet_at_start(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
     with np.errstate(divide="ignore", invalid="ignore"):
         big_phi = _angle(u1, u2)
         binormal = x / lx
-        normal = u2 / l2 / np.sin(big_phi) - u1 / l1 / np.tan(big_phi)
+        normal = np.cross(binormal, tangent)
         kappa = 0.0
         if d >= 2:
             kappa = (
@@ -157,6 +192,7 @@ def frenet_at_start(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
                 * l2
                 * np.sin(big_phi)
                 / (d * (t[d + 1] - t[2]) * (t[d + 2] - t[2]) * l1**2)
+                * (w0 * w2 / (w1 * w1))
             )
         tau = 0.0
         if d >= 3:
@@ -177,17 +213,21 @@ def frenet_at_start(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
                     * l2
                     * np.sin(big_phi)
                 )
+                * (w0 * w3 / (w1 * w2))
             )
     return tangent, normal, binormal, float(kappa), float(tau)
 
 
 def frenet_at_end(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
-    """Seed Thm 3.4 at ``t_{m-d}`` of a clamped, integral curve: ``T, N, B, kappa, tau``.
+    """Seed Thm 3.4 at ``t_{m-d}`` of a clamped curve: ``T, N, B, kappa, tau``.
 
-    Erratum E2: the torsion's printed leading minus is dropped.
+    Erratum E2: the torsion's printed leading minus is dropped. Rational curves:
+    ``kappa`` times ``w_n w_{n-2} / w_{n-1}^2``, ``tau`` times
+    ``w_n w_{n-3} / (w_{n-1} w_{n-2})``. ``N = B x T``.
     """
     b, t, d = curve.control_points, curve.knots, curve.degree
     m, n = t.size - 1, len(b) - 1
+    w0, w1, w2, w3 = _weights(curve, [n, n - 1, n - 2, n - 3])
     v1 = b[n] - b[n - 1]
     v2 = b[n - 1] - b[n - 2] if n >= 2 else np.zeros(3)
     v3 = b[n - 2] - b[n - 3] if n >= 3 else np.zeros(3)
@@ -197,7 +237,7 @@ def frenet_at_end(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
     with np.errstate(divide="ignore", invalid="ignore"):
         theta = _angle(v1, v2)
         binormal = -y / ly
-        normal = -v2 / l2 / np.sin(theta) + v1 / l1 / np.tan(theta)
+        normal = np.cross(binormal, tangent)
         kappa = 0.0
         if d >= 2:
             kappa = (
@@ -206,6 +246,7 @@ def frenet_at_end(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
                 * l2
                 * np.sin(theta)
                 / (d * (t[m - 2] - t[m - d - 1]) * (t[m - 2] - t[m - d - 2]) * l1**2)
+                * (w0 * w2 / (w1 * w1))
             )
         tau = 0.0
         if d >= 3:
@@ -224,6 +265,7 @@ def frenet_at_end(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
                 * l3
                 * np.cos(sigma)
                 / ly
+                * (w0 * w3 / (w1 * w2))
             )
     return tangent, normal, binormal, float(kappa), float(tau)
 
@@ -233,24 +275,27 @@ def frenet_closed_form(
 ) -> FrenetFrame:
     """The apparatus at each of ``u`` ((m,) float, in the domain) by the closed forms.
 
-    Validity masks, point and speed come from the closed-form end derivatives with
-    the same criteria as the derivative path; for integral curves the frame,
-    curvature and torsion are then those of Thm 3.3 / 3.4 on the clamped piece.
+    Point, speed and the masks ``valid`` and ``regular`` are the default path's;
+    where the tangent (and the normal) is defined, ``T`` (and ``N``, ``B``,
+    ``kappa``, ``tau``) come from Thm 3.3 or 3.4 on the better-conditioned piece at
+    each parameter (``_side``), cut in the span's local coordinates.
     """
-    d = np.empty((4, 3, u.size))
-    exact: list[tuple[Vec, Vec, Vec, float, float] | None] = []
-    for i, ti in enumerate(u):
-        piece, at_end = _piece(curve, float(ti))
-        d[:, :, i] = end_derivatives(piece, at_end)
-        if curve.is_rational:
-            exact.append(None)
-        else:
-            exact.append((frenet_at_end if at_end else frenet_at_start)(piece))
-    a, b = curve.domain
-    frame = frame_from_components(u, d, curve.scale, b - a, curvature_rtol)
-    for i, e in enumerate(exact):
-        if e is None or not frame.valid[i]:
+    frame = _frame(curve, u, curvature_rtol)
+    table = _span_table(curve, 3)
+    for i, ti in enumerate(u.tolist()):
+        if not frame.regular[i]:
             continue
-        frame.tangent[i], frame.normal[i], frame.binormal[i] = e[0], e[1], e[2]
-        frame.curvature[i], frame.torsion[i] = e[3], e[4]
+        r, at_end = _side(curve, ti)
+        span_curve, expo, shift = _span_curve(curve, r, table)
+        x = float(np.ldexp(ti - shift, -table.pexp))
+        x = min(max(x, span_curve.domain[0]), span_curve.domain[1])
+        if at_end:
+            e = frenet_at_end(left_piece(span_curve, x))
+        else:
+            e = frenet_at_start(right_piece(span_curve, x))
+        frame.tangent[i] = e[0]
+        if frame.valid[i]:
+            frame.normal[i], frame.binormal[i] = e[1], e[2]
+            frame.curvature[i] = float(np.ldexp(e[3], -expo))
+            frame.torsion[i] = float(np.ldexp(e[4], -expo))
     return frame
