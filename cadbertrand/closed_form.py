@@ -31,10 +31,12 @@ default vectorized path is the fast one.
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 from numpy.typing import NDArray
 
-from .bspline import _span_table, _SpanTable, find_spans, left_piece, right_piece
+from .bspline import _span_table, find_spans
 from .curve import BSplineCurve
 from .frenet import FrenetFrame, _frame
 
@@ -133,18 +135,6 @@ def _side(curve: BSplineCurve, t: float) -> tuple[int, bool]:
     return span, False
 
 
-def _span_curve(curve: BSplineCurve, r: int, table: _SpanTable) -> tuple[BSplineCurve, int, float]:
-    """Span ``r`` as a curve of its own in local units, its coordinate exponent and the
-    knot shift: control points ``b_{r-d}..b_r`` relative to the span's reference point
-    scaled by ``2**-expo``, knots ``t_{r-d}..t_{r+d+1}`` less ``t_r``."""
-    d = curve.degree
-    s = int(table.slot[r])
-    shift = float(curve.knots[r])
-    knots = np.ldexp(curve.knots[r - d : r + d + 2] - shift, -table.pexp)
-    piece = BSplineCurve(d, knots, table.loc[s], table.w[s] if table.w is not None else None)
-    return piece, int(table.expo[s]), shift
-
-
 def end_derivatives(curve: BSplineCurve, at_end: bool) -> NDArray[np.float64]:
     """``(4, 3)``: ``C, C', C'', C'''`` at ``t_d`` (or ``t_{m-d}``) of a clamped curve.
 
@@ -154,8 +144,10 @@ def end_derivatives(curve: BSplineCurve, at_end: bool) -> NDArray[np.float64]:
     return _dehomogenize(f(curve.homogeneous, curve.knots, curve.degree), curve.is_rational)
 
 
-def _angle(u: Vec, v: Vec) -> float:
-    return float(np.arctan2(np.linalg.norm(np.cross(u, v)), np.dot(u, v)))
+def _unit_across(x: Vec, tangent: Vec) -> Vec:
+    """``x`` made exactly perpendicular to the unit ``tangent`` and unit (NaN if zero)."""
+    x = x - np.dot(x, tangent) * tangent
+    return x / np.linalg.norm(x)
 
 
 def _weights(curve: BSplineCurve, idx: list[int]) -> list[float]:
@@ -164,58 +156,59 @@ def _weights(curve: BSplineCurve, idx: list[int]) -> list[float]:
     return [float(curve.weights[i]) if 0 <= i < curve.n_control_points else 1.0 for i in idx]
 
 
-def frenet_at_start(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
-    """Seed Thm 3.3 at ``t_d`` of a clamped curve: ``T, N, B, kappa, tau``.
-
-    Erratum E1: ``kappa`` carries ``(t_{d+1} - t_1)**2``, not the printed first power.
-    Rational curves: ``kappa`` times ``w_0 w_2 / w_1^2``, ``tau`` times
-    ``w_0 w_3 / (w_1 w_2)``. ``N = B x T``. The result is NaN where ``Phi = 0``
-    (the normal is undefined).
-    """
-    b, t, d = curve.control_points, curve.knots, curve.degree
-    w0, w1, w2, w3 = _weights(curve, [0, 1, 2, 3])
-    u1 = b[1] - b[0]
-    u2 = b[2] - b[1] if len(b) > 2 else np.zeros(3)
-    u3 = b[3] - b[2] if len(b) > 3 else np.zeros(3)
-    x = np.cross(u1, u2)
-    l1, l2, l3, lx = (float(np.linalg.norm(v)) for v in (u1, u2, u3, x))
+def _start_apparatus(
+    u1: Vec, x: Vec, det: float, t: Vec, d: int, w: list[float]
+) -> tuple[Vec, Vec, Vec, float, float]:
+    """Thm 3.3 (E1 mended, weight factors) from the first leg ``u1 = b_1 - b_0``,
+    ``x = u1 x u2``, ``det = u3 . x`` (``u2 = b_2 - b_1``, ``u3 = b_3 - b_2``), the
+    knots ``t`` (the first ``d + 4`` are read) and the weights ``w_0..w_3``."""
+    w0, w1, w2, w3 = w
+    det = np.float64(det)  # numpy division: NaN, not an exception, where x = 0
+    l1, lx = float(np.linalg.norm(u1)), float(np.linalg.norm(x))
     tangent = u1 / l1
     with np.errstate(divide="ignore", invalid="ignore"):
-        big_phi = _angle(u1, u2)
-        binormal = x / lx
+        binormal = _unit_across(x, tangent)
         normal = np.cross(binormal, tangent)
         kappa = 0.0
         if d >= 2:
             kappa = (
                 (d - 1)
                 * (t[d + 1] - t[1]) ** 2  # E1: squared
-                * l2
-                * np.sin(big_phi)
+                * (lx / l1)  # l2 sin(Phi)
                 / (d * (t[d + 1] - t[2]) * (t[d + 2] - t[2]) * l1**2)
                 * (w0 * w2 / (w1 * w1))
             )
         tau = 0.0
         if d >= 3:
-            small_phi = _angle(u3, x)
             tau = (
                 (d - 2)
                 * (t[d + 1] - t[1])
                 * (t[d + 1] - t[2])
                 * (t[d + 2] - t[2])
-                * l3
-                * np.cos(small_phi)
-                / (
-                    d
-                    * (t[d + 1] - t[3])
-                    * (t[d + 2] - t[3])
-                    * (t[d + 3] - t[3])
-                    * l1
-                    * l2
-                    * np.sin(big_phi)
-                )
+                * (det / lx)  # l3 cos(phi)
+                / (d * (t[d + 1] - t[3]) * (t[d + 2] - t[3]) * (t[d + 3] - t[3]) * lx)
                 * (w0 * w3 / (w1 * w2))
             )
     return tangent, normal, binormal, float(kappa), float(tau)
+
+
+def frenet_at_start(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
+    """Seed Thm 3.3 at ``t_d`` of a clamped curve: ``T, N, B, kappa, tau``.
+
+    Erratum E1: ``kappa`` carries ``(t_{d+1} - t_1)**2``, not the printed first power.
+    Rational curves: ``kappa`` times ``w_0 w_2 / w_1^2``, ``tau`` times
+    ``w_0 w_3 / (w_1 w_2)``. ``N = B x T``. The sines and cosines of the printed
+    angles are read off the cross and dot products (``l2 sin Phi = |u1 x u2| / l1``,
+    ``l3 cos phi = u3 . x / |x|``), so an exactly planar piece has torsion exactly
+    zero. The result is NaN where ``Phi = 0`` (the normal is undefined).
+    """
+    b, t, d = curve.control_points, curve.knots, curve.degree
+    zero = np.zeros(3)
+    u1 = b[1] - b[0]
+    u2 = b[2] - b[1] if len(b) > 2 else zero
+    u3 = b[3] - b[2] if len(b) > 3 else zero
+    x = np.cross(u1, u2)
+    return _start_apparatus(u1, x, float(np.dot(u3, x)), t, d, _weights(curve, [0, 1, 2, 3]))
 
 
 def frenet_at_end(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
@@ -232,25 +225,22 @@ def frenet_at_end(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
     v2 = b[n - 1] - b[n - 2] if n >= 2 else np.zeros(3)
     v3 = b[n - 2] - b[n - 3] if n >= 3 else np.zeros(3)
     y = np.cross(v1, v2)
-    l1, l2, l3, ly = (float(np.linalg.norm(v)) for v in (v1, v2, v3, y))
+    l1, ly = float(np.linalg.norm(v1)), float(np.linalg.norm(y))
     tangent = v1 / l1
     with np.errstate(divide="ignore", invalid="ignore"):
-        theta = _angle(v1, v2)
-        binormal = -y / ly
+        binormal = _unit_across(-y, tangent)
         normal = np.cross(binormal, tangent)
         kappa = 0.0
         if d >= 2:
             kappa = (
                 (d - 1)
                 * (t[m - 1] - t[m - d - 1]) ** 2
-                * l2
-                * np.sin(theta)
+                * (ly / l1)  # l2 sin(theta)
                 / (d * (t[m - 2] - t[m - d - 1]) * (t[m - 2] - t[m - d - 2]) * l1**2)
                 * (w0 * w2 / (w1 * w1))
             )
         tau = 0.0
         if d >= 3:
-            sigma = _angle(-v3, y)
             tau = (  # E2: no leading minus
                 (d - 2)
                 / d
@@ -262,12 +252,66 @@ def frenet_at_end(curve: BSplineCurve) -> tuple[Vec, Vec, Vec, float, float]:
                     * (t[m - 3] - t[m - d - 2])
                     * (t[m - 3] - t[m - d - 3])
                 )
-                * l3
-                * np.cos(sigma)
+                * (np.dot(-v3, y) / ly)  # l3 cos(sigma)
                 / ly
                 * (w0 * w3 / (w1 * w2))
             )
     return tangent, normal, binormal, float(kappa), float(tau)
+
+
+def _exact_legs(
+    curve: BSplineCurve, r: int, t: float, at_end: bool, expo: int, pexp: int
+) -> tuple[Vec, Vec, float, Vec, list[float]]:
+    """``u1``, ``x = u1 x u2``, ``det = u3 . x``, knots and weights of the piece of span
+    ``r`` clamped at ``t``, read as the start of a curve (mirrored for a left-hand piece), exactly.
+
+    The de Boor triangle of the span's ``(w b, w)`` runs in rational arithmetic on the
+    float data (``fractions.Fraction``): the right-hand piece's first control points
+    are ``b_r^d, b_r^{d-1}, b_r^{d-2}, b_r^{d-3}`` (seed Thm 3.5), the left-hand
+    piece's last ones ``b_r^d, b_{r-1}^{d-1}, ..``. The legs, their cross product and
+    determinant are exact too; only they and the knot intervals are rounded, once,
+    to floats (coordinates scaled by ``2**-expo``, parameters by ``2**-pexp``). On a
+    nearly straight piece ``u2`` is nearly along ``u1``: a rounded ``u2`` would lose
+    the small part across ``u1`` that the curvature and torsion are made of.
+    """
+    d = curve.degree
+    idx = range(r - d, r + 1)
+    w = (
+        [Fraction(1)] * (d + 1)
+        if curve.weights is None
+        else [Fraction(float(curve.weights[i])) for i in idx]
+    )
+    pts = [[Fraction(float(x)) for x in curve.control_points[i]] for i in idx]
+    level = [[*(wi * x for x in p), wi] for p, wi in zip(pts, w, strict=True)]
+    kn = [Fraction(float(x)) for x in curve.knots[r - d : r + d + 2]]  # kn[j] = t_{r-d+j}
+    ft = Fraction(t)
+    levels = [level]
+    for j in range(1, d + 1):
+        prev, new = levels[-1], list(levels[-1])
+        for i in range(d, j - 1, -1):
+            a = (ft - kn[i]) / (kn[i + d + 1 - j] - kn[i])
+            new[i] = [(1 - a) * p + a * q for p, q in zip(prev[i - 1], prev[i], strict=True)]
+        levels.append(new)
+    count = min(d, 3) + 1
+    if at_end:
+        rows = [levels[d - k][d - k] for k in range(count)]
+        gaps = [ft - kn[d - k] for k in range(3)]  # t - t_r, t - t_{r-1}, t - t_{r-2}
+    else:
+        rows = [levels[d - k][d] for k in range(count)]
+        gaps = [kn[d + 1 + k] - ft if d + 1 + k < len(kn) else Fraction(1) for k in range(3)]
+    pts_exact = [[x / row[3] for x in row[:3]] for row in rows]
+    scale = Fraction(2) ** -expo
+    legs = [[Fraction(0)] * 3 for _ in range(3)]
+    for k in range(count - 1):
+        legs[k] = [(b - a) * scale for a, b in zip(pts_exact[k], pts_exact[k + 1], strict=True)]
+    (a1, a2, a3), (b1, b2, b3), c = legs
+    x = [a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1]
+    det = c[0] * x[0] + c[1] * x[1] + c[2] * x[2]
+    pscale = Fraction(2) ** -pexp
+    knots = np.r_[np.zeros(d + 1), [float(g * pscale) for g in gaps]]
+    weights = [float(row[3]) for row in rows] + [1.0] * (4 - count)
+    floats = np.array([[float(v) for v in legs[0]], [float(v) for v in x]])
+    return floats[0], floats[1], float(det), knots, weights
 
 
 def frenet_closed_form(
@@ -277,8 +321,10 @@ def frenet_closed_form(
 
     Point, speed and the masks ``valid`` and ``regular`` are the default path's;
     where the tangent (and the normal) is defined, ``T`` (and ``N``, ``B``,
-    ``kappa``, ``tau``) come from Thm 3.3 or 3.4 on the better-conditioned piece at
-    each parameter (``_side``), cut in the span's local coordinates.
+    ``kappa``, ``tau``) come from Thm 3.3 on the right-hand piece, or Thm 3.4 on the
+    left-hand one (as Thm 3.3 on the mirrored piece: ``T`` and ``B`` flip, ``N``,
+    ``kappa``, ``tau`` stay), whichever is better conditioned (``_side``), the
+    piece cut exactly (``_exact_legs``).
     """
     frame = _frame(curve, u, curvature_rtol)
     table = _span_table(curve, 3)
@@ -286,16 +332,15 @@ def frenet_closed_form(
         if not frame.regular[i]:
             continue
         r, at_end = _side(curve, ti)
-        span_curve, expo, shift = _span_curve(curve, r, table)
-        x = float(np.ldexp(ti - shift, -table.pexp))
-        x = min(max(x, span_curve.domain[0]), span_curve.domain[1])
-        if at_end:
-            e = frenet_at_end(left_piece(span_curve, x))
-        else:
-            e = frenet_at_start(right_piece(span_curve, x))
-        frame.tangent[i] = e[0]
+        expo = int(table.expo[table.slot[r]])
+        u1, x, det, knots, weights = _exact_legs(curve, r, ti, at_end, expo, table.pexp)
+        tangent, normal, binormal, kappa, tau = _start_apparatus(
+            u1, x, det, knots, curve.degree, weights
+        )
+        sign = -1.0 if at_end else 1.0
+        frame.tangent[i] = sign * tangent
         if frame.valid[i]:
-            frame.normal[i], frame.binormal[i] = e[1], e[2]
-            frame.curvature[i] = float(np.ldexp(e[3], -expo))
-            frame.torsion[i] = float(np.ldexp(e[4], -expo))
+            frame.normal[i], frame.binormal[i] = normal, sign * binormal
+            frame.curvature[i] = float(np.ldexp(kappa, -expo))
+            frame.torsion[i] = float(np.ldexp(tau, -expo))
     return frame
