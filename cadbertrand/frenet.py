@@ -3,9 +3,14 @@
 From derivatives: ``T = C'/|C'|``, ``B = C' x C'' / |C' x C''|``, ``N = B x T``,
 ``kappa = |C' x C''| / |C'|^3``, ``tau = det(C', C'', C''') / |C' x C''|^2``.
 
-Where the curvature vanishes (a straight run, an inflection) the normal, binormal
-and torsion are undefined: they are NaN and ``valid`` is False there; nothing is
-guessed. Where the speed vanishes the tangent is undefined too (``regular`` False).
+Where the curvature vanishes (a straight run, an inflection), or is smaller than
+what rounding can put into ``C''`` across ``C'``, the normal, binormal and torsion are
+undefined: they are NaN and ``valid`` is False there; nothing is guessed. Where the
+speed vanishes (or is rounding noise) the tangent is undefined too (``regular``
+False). Derivatives come from :func:`cadbertrand.bspline.local_derivatives`, in
+coordinates local to each span; the cross product and the determinant from the
+reduced ``D2`` and ``D3``, which give them exactly, without the quotient rule's
+rounding along ``C'``.
 """
 
 from __future__ import annotations
@@ -56,8 +61,9 @@ class FrenetFrame:
     point, tangent, normal, binormal : (m, 3) float or (3,) float
     curvature, torsion, speed : (m,) float or float
     valid : (m,) bool or bool
-        True where the curvature is non-zero, so normal, binormal and torsion are
-        defined; they are NaN elsewhere (curvature is then reported, ~0).
+        True where the normal is defined (the curvature exceeds what rounding can
+        produce), so normal, binormal and torsion are reported; they are NaN
+        elsewhere (curvature is then reported as 0).
     regular : (m,) bool or bool
         True where the speed is non-zero (the tangent is defined).
 
