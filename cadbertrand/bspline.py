@@ -415,10 +415,22 @@ def local_derivatives(
     ``m_k = sum_j |N_j^(k)| w_j |b_j - C| / w`` over the span's basis functions
     (bounded above through ``|D_k|``, see :class:`_SpanTable`) is what rounding of
     the data and of the sums can put into ``C^(k)``, in units of the unit roundoff.
+
+    ``frame=True`` asks only for what the Frenet apparatus needs: for a rational
+    curve ``c[0]``, ``c[1]``, ``d2``, ``d3``, ``m1``, ``m2`` then come from
+    :func:`_rational_frame_terms` (``d2`` and ``d3`` further reduced), and ``c[2]``,
+    ``c[3]`` hold ``d2`` and ``d3``, not ``C''`` and ``C'''``.
     """
     order = max(order, 2)
-    h, slot, table = _local_homogeneous(curve, u, order)
     rational = curve.weights is not None
+    if frame and rational:
+        table = _span_table(curve, order)
+        span = find_spans(curve, u)
+        slot = table.slot[span]
+        c0, c1, d2, d3, m1, m2 = _rational_frame_terms(curve, u, span, table)
+        c = np.stack([c0, c1, d2, d3])
+        return LocalDerivatives(table.ref[slot].T, table.expo[slot], table.pexp, c, d2, d3, m1, m2)
+    h, slot, table = _local_homogeneous(curve, u, order)
     dim = 3
     a = h[:, :dim]
     p, q = h[:, -2], h[:, -1]
@@ -446,10 +458,6 @@ def local_derivatives(
         dist = np.sqrt(np.einsum("im,im->m", c0, c0))
         m1 = (p[1] + dist * q[1]) * inv
         m2 = (p[2] + dist * q[2]) * inv
-        if frame:
-            c[0], c[1], d2, d3, m1, m2 = _rational_frame_terms(
-                curve, u, find_spans(curve, u), table
-            )
     return LocalDerivatives(table.ref[slot].T, table.expo[slot], table.pexp, c, d2, d3, m1, m2)
 
 
