@@ -186,8 +186,12 @@ def frame_from_components(
     return frame
 
 
-def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
-    """The default path: local derivatives (:func:`local_derivatives`) assembled."""
+#: Parameters per chunk of a bulk query: each chunk is evaluated and written into
+#: the preallocated result, so the peak memory is the result plus one chunk.
+_CHUNK = 1 << 15
+
+
+def _frame_chunk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
     loc = local_derivatives(curve, u, 3, frame=True)
     point = (loc.ref + np.ldexp(loc.c[0], loc.expo)).T
     return _assemble(
@@ -202,6 +206,24 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
         loc.pexp,
         curvature_rtol,
     )
+
+
+def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
+    """The default path: local derivatives (:func:`local_derivatives`) assembled, in
+    chunks of ``_CHUNK`` parameters streamed into preallocated fields."""
+    if u.size <= _CHUNK:
+        return _frame_chunk(curve, u, curvature_rtol)
+    m = u.size
+    vec = [np.empty((m, 3)) for _ in range(4)]
+    num = [np.empty(m) for _ in range(3)]
+    flags = [np.empty(m, dtype=bool) for _ in range(2)]
+    out = FrenetFrame(u, *vec, *num, *flags)
+    names = [f for f in FrenetFrame.__dataclass_fields__ if f != "t"]
+    for lo in range(0, m, _CHUNK):
+        part = _frame_chunk(curve, u[lo : lo + _CHUNK], curvature_rtol)
+        for name in names:
+            getattr(out, name)[lo : lo + _CHUNK] = getattr(part, name)
+    return out
 
 
 def _freeze(frame: FrenetFrame) -> FrenetFrame:
