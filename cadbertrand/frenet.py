@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from .bspline import check_parameters, local_derivatives
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError
+from .pointwise import SMALL_QUERY, frame_lists
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
@@ -210,7 +211,18 @@ def _frame_chunk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: fl
 
 def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
     """The default path: local derivatives (:func:`local_derivatives`) assembled, in
-    chunks of ``_CHUNK`` parameters streamed into preallocated fields."""
+    chunks of ``_CHUNK`` parameters streamed into preallocated fields; up to
+    ``SMALL_QUERY`` parameters on Python floats (:mod:`cadbertrand.pointwise`)."""
+    if u.size <= SMALL_QUERY:
+        point, tangent, normal, binormal, kappa, tau, speed, valid, regular = frame_lists(
+            curve, u, curvature_rtol, DEFAULT_SPEED_RTOL
+        )
+        vecs = (
+            np.array(v, dtype=np.float64).reshape(-1, 3) for v in (point, tangent, normal, binormal)
+        )
+        nums = (np.array(v, dtype=np.float64) for v in (kappa, tau, speed))
+        flags = (np.array(v, dtype=bool) for v in (valid, regular))
+        return FrenetFrame(u, *vecs, *nums, *flags)
     if u.size <= _CHUNK:
         return _frame_chunk(curve, u, curvature_rtol)
     m = u.size

@@ -1,0 +1,241 @@
+"""The Frenet apparatus at a handful of parameters, on Python floats.
+
+The same mathematics as the vectorized path (:func:`cadbertrand.bspline.local_derivatives`
+and the frame assembly of :mod:`cadbertrand.frenet`), computed per parameter without
+numpy's per-call overhead: at one parameter numpy spends most of its time dispatching
+some hundreds of calls on one-element arrays. The operations are the same and in the
+same order, so the results equal the vectorized path's to a few ulps (the vectorized
+path may sum a span's products in another order). :func:`cadbertrand.frenet` takes
+this path by itself below ``SMALL_QUERY`` parameters.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .bspline import _span_table
+from .curve import BSplineCurve
+from .errors import DegenerateGeometryError
+
+__all__ = ["SMALL_QUERY", "frame_lists"]
+
+#: Up to this many parameters :func:`cadbertrand.frenet` evaluates per parameter on
+#: Python floats (measured crossover with the vectorized path, benchmarks/frames.py).
+SMALL_QUERY = 12
+
+_U = 2.0**-53
+_NAN = float("nan")
+
+
+class _Curve:
+    """A curve's knots and per-span local data as Python lists (cached on the curve)."""
+
+    def __init__(self, curve: BSplineCurve) -> None:
+        table = _span_table(curve, 3)
+        k = curve.knots
+        d = curve.degree
+        last = k.size - d - 2
+        while k[last] == k[last + 1]:
+            last -= 1
+        self.table = table
+        self.knots = k.tolist()
+        self.degree = d
+        self.first, self.last = d, last
+        self.rational = curve.weights is not None
+        self.spans: dict[int, tuple] = {}
+
+    def span(self, s: int) -> tuple:
+        row = self.spans.get(s)
+        if row is None:
+            t = self.table
+            if self.rational:
+                row = (t.ref[s].tolist(), int(t.expo[s]), t.loc[s].tolist(), t.w[s].tolist())
+            else:
+                row = (t.ref[s].tolist(), int(t.expo[s]), t.dcp[s].tolist(), None)
+            self.spans[s] = row
+        return row
+
+
+def _lists(curve: BSplineCurve) -> _Curve:
+    cache = curve.__dict__
+    data = cache.get("_pointwise")
+    if data is None:
+        data = cache["_pointwise"] = _Curve(curve)
+    return data
+
+
+def _rows(kn: list[float], d: int, u: float, r: int, low: int) -> list[list[float]]:
+    """Non-zero basis functions of degrees ``low..d`` at ``u`` on span ``r`` (seed eq. 2.1)."""
+    left = [u - kn[r + 1 - j] for j in range(1, d + 1)]
+    right = [kn[r + j] - u for j in range(1, d + 1)]
+    row = [1.0]
+    rows = [row] if low == 0 else []
+    for j in range(1, d + 1):
+        new = []
+        saved = 0.0
+        for s in range(j):
+            temp = row[s] / (kn[r + 1 + s] - kn[r + 1 - j + s])
+            new.append(right[s] * temp + saved)
+            saved = left[j - 1 - s] * temp
+        new.append(saved)
+        row = new
+        if j >= low:
+            rows.append(row)
+    return rows
+
+
+def _integral(data: _Curve, u: float, r: int, s: int) -> tuple:
+    d = data.degree
+    top = min(3, d)
+    rows = _rows(data.knots, d, u, r, d - top)
+    ref, expo, dcp, _ = data.span(s)
+    out = []
+    for k in range(4):
+        ax = ay = az = ap = aq = 0.0
+        if k <= top:
+            for b, p in zip(rows[top - k], dcp[k], strict=False):  # d - k + 1 basis values
+                ax += p[0] * b
+                ay += p[1] * b
+                az += p[2] * b
+                ap += p[3] * b
+                aq += p[4] * b
+        out.append((ax, ay, az, ap, aq))
+    c0, c1, c2, c3 = (v[:3] for v in out)
+    dist = math.sqrt(c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2])
+    m1 = out[1][3] + dist * out[1][4]
+    m2 = out[2][3] + dist * out[2][4]
+    return ref, expo, c0, c1, c2, c3, m1, m2
+
+
+def _basis_derivatives(kn: list[float], d: int, u: float, r: int, pexp: int) -> list[list[float]]:
+    top = min(3, d)
+    rows = _rows(kn, d, u, r, d - top)
+    out = [rows[top]]
+    last = len(kn) - 1
+    for k in range(1, 4):
+        if k > top:
+            out.append([0.0] * (d + 1))
+            continue
+        v = rows[top - k]
+        for p in range(d - k + 1, d + 1):
+            new = []
+            for s in range(p + 1):
+                j = r - p + s
+                a = b = 0.0
+                if s >= 1:
+                    lo = math.ldexp(kn[min(j + p, last)] - kn[j], -pexp)
+                    a = v[s - 1] / lo if lo > 0 else 0.0
+                if s < p:
+                    hi = math.ldexp(kn[min(j + p + 1, last)] - kn[min(j + 1, last)], -pexp)
+                    b = v[s] / hi if hi > 0 else 0.0
+                new.append(p * ((0.0 + a) - b))
+            v = new
+        out.append(v)
+    return out
+
+
+def _reduce(x: list[float], by: list[float], pivot: int) -> list[float]:
+    piv = by[pivot]
+    f = x[pivot] / piv if piv != 0 else 0.0
+    y = [xi - f * bi for xi, bi in zip(x, by, strict=True)]
+    if piv != 0:
+        y[pivot] = 0.0
+    return y
+
+
+def _rational(data: _Curve, u: float, r: int, s: int) -> tuple:
+    d = data.degree
+    ref, expo, loc, w = data.span(s)
+    g = _basis_derivatives(data.knots, d, u, r, data.table.pexp)
+    nw = [[gk[j] * w[j] for j in range(d + 1)] for gk in g]
+    wsum = 0.0
+    for x in nw[0]:
+        wsum += x
+    beta = [x / wsum for x in nw[0]]
+    p = [0.0, 0.0, 0.0]
+    for j in range(d + 1):
+        for i in range(3):
+            p[i] += beta[j] * loc[j][i]
+    q = [[loc[j][i] - p[i] for i in range(3)] for j in range(d + 1)]
+    qn = [math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) for v in q]
+    a, b, c = ([x / wsum for x in nw[k]] for k in (1, 2, 3))
+    j1 = max(range(d + 1), key=lambda j: abs(a[j]) * qn[j])
+    b = _reduce(b, a, j1)
+    c = _reduce(c, a, j1)
+    j2 = max(range(d + 1), key=lambda j: abs(b[j]) * qn[j])
+    c = _reduce(c, b, j2)
+    sums = []
+    for coef in (a, b, c):
+        acc = [0.0, 0.0, 0.0]
+        for j in range(d + 1):
+            for i in range(3):
+                acc[i] += coef[j] * q[j][i]
+        sums.append(acc)
+    m1 = m2 = 0.0
+    for j in range(d + 1):
+        m1 += abs(a[j]) * qn[j]
+        m2 += abs(b[j]) * qn[j]
+    return ref, expo, p, sums[0], sums[1], sums[2], m1, m2
+
+
+def frame_lists(
+    curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float, speed_rtol: float
+) -> tuple[list, ...]:
+    """Columns of the apparatus at checked ``u`` ((m,) float, few): point, tangent,
+    normal, binormal ((m, 3) lists), curvature, torsion, speed ((m,)), valid, regular."""
+    data = _lists(curve)
+    kn, pexp = data.knots, data.table.pexp
+    cols: tuple[list, ...] = tuple([] for _ in range(9))
+    for t in u.tolist():
+        r = min(max(bisect_right(kn, t) - 1, data.first), data.last)
+        s = int(data.table.slot[r])
+        fn = _rational if data.rational else _integral
+        ref, expo, c0, (x1, y1, z1), (x2, y2, z2), (x3, y3, z3), m1, m2 = fn(data, t, r, s)
+        speed = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+        acc = math.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
+        cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
+        cn2 = cx * cx + cy * cy + cz * cz
+        cn = math.sqrt(cn2)
+        regular = speed > 0 and _U * m1 <= speed_rtol * speed
+        valid = regular and cn > 0 and _U * (m2 * speed + acc * m1) <= curvature_rtol * cn
+        point = [ref[i] + math.ldexp(c0[i], expo) for i in range(3)]
+        nan3 = [_NAN, _NAN, _NAN]
+        tangent = nan3
+        normal = binormal = nan3
+        kappa = tau = _NAN
+        try:
+            out_speed = math.ldexp(speed, expo - pexp)
+        except OverflowError:
+            out_speed = math.inf
+        if regular:
+            tx, ty, tz = x1 / speed, y1 / speed, z1 / speed
+            tangent = [tx, ty, tz]
+            kappa = 0.0
+            if valid:
+                bx, by, bz = cx / cn, cy / cn, cz / cn
+                binormal = [bx, by, bz]
+                normal = [by * tz - bz * ty, bz * tx - bx * tz, bx * ty - by * tx]
+                try:
+                    kappa = math.ldexp(cn / (speed * speed * speed), -expo)
+                    tau = math.ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -expo)
+                except OverflowError:
+                    kappa = math.inf
+            bad = not math.isfinite(out_speed) or out_speed == 0
+            if valid and (not math.isfinite(kappa * tau) or kappa == 0):
+                bad = True
+            if bad:
+                raise DegenerateGeometryError(
+                    "the curve's size and parameter range are too far apart in magnitude: "
+                    "its speed, curvature or torsion is not representable as a float"
+                )
+        for col, value in zip(
+            cols,
+            (point, tangent, normal, binormal, kappa, tau, out_speed, valid, regular),
+            strict=True,
+        ):
+            col.append(value)
+    return cols
