@@ -3,20 +3,25 @@
 Run with ``make bench`` (or ``.venv/bin/python benchmarks/frames.py``).
 
 Curves: build123d's ``Helix(pitch=5, height=20, radius=3)`` (degree 12, 90 poles)
-and a random cubic with 200 control points. Parameter counts 1e5 and 1e6, evenly
-spaced over the domain.
+and a random cubic with 200 control points. Parameters evenly spaced over the
+domain.
 
 * cadbertrand: ``frenet(curve, t)`` (point, T, N, B, curvature, torsion, masks).
 * (a) scipy: ``BSpline(t, c, k)(x, nu)`` for nu = 0..3, then the frame assembled
   with numpy (``cross``, ``norm``, ``einsum``), the way a user would write it.
 * (b) OCCT: a Python loop over ``GeomLProp_CLProps`` (tangent, normal, curvature)
-  plus ``D3`` for the torsion, per point. It is timed on the first 20,000
-  parameters of each set and reported as throughput (points per second); running
-  it on a million points would take minutes and measure the same rate.
+  plus ``D3`` for the torsion, per point. It is timed on at most 20,000 parameters
+  of each set and scaled to the set's size; running it on a million points would
+  take minutes and measure the same rate.
+
+Parameter counts 1, 10 and 1,000 report the time per call (one parameter is what a
+build123d script, ``pair_at`` and the command line ask for); 1e5 and 1e6 report
+throughput. A last table gives the traced peak memory per point of 4e5- and
+4e6-point calls and their time per point.
 
 Each timing is the best of ``REPEATS`` runs, the methods interleaved within each
-repeat so that load on the shared machine hits them alike. Ratios are throughput
-ratios (higher is better for cadbertrand).
+repeat so that load on the shared machine hits them alike. Ratios are the baseline's
+time over cadbertrand's (higher is better for cadbertrand).
 """
 
 from __future__ import annotations
@@ -77,12 +82,49 @@ def random_cubic(n: int = 200, seed: int = 1) -> BSplineCurve:
     return BSplineCurve(3, knots, np.cumsum(rng.normal(size=(n, 3)), axis=0))
 
 
+def per_call(fn, *args) -> float:
+    """Seconds per call, over enough calls to run for about 20 ms."""
+    calls, elapsed = 1, 0.0
+    while True:
+        start = time.perf_counter()
+        for _ in range(calls):
+            fn(*args)
+        elapsed = time.perf_counter() - start
+        if elapsed > 0.02:
+            return elapsed / calls
+        calls *= 4
+
+
+def memory(curve: BSplineCurve) -> None:
+    """Traced peak allocation per point of ``frenet`` (the result is 130 bytes per
+    point: four (m, 3) and three (m,) float arrays, two masks and the frame's own
+    copy of ``t``), and the time per point against a call ten times smaller."""
+    import tracemalloc
+
+    a, b = curve.domain
+    print("\n| points | traced peak per point | kept per point | time per point |")
+    print("|---:|---:|---:|---:|")
+    for n in (4 * 10**5, 4 * 10**6):
+        u = np.linspace(a, b, n)
+        frenet(curve, u[:100])
+        tracemalloc.start()
+        start = time.perf_counter()
+        f = frenet(curve, u)
+        elapsed = time.perf_counter() - start
+        current, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        del f
+        # untraced timing (tracing slows allocation), best of REPEATS
+        elapsed = min(best(frenet, curve, u) for _ in range(REPEATS))
+        print(f"| {n:,} | {peak / n:.0f} B | {current / n:.0f} B | {elapsed / n * 1e9:.0f} ns |")
+
+
 def main() -> None:
     cases = {
         "helix (degree 12, 90 poles)": load_curve("example:helix"),
         "random cubic (200 poles)": random_cubic(),
     }
-    print(f"best of {REPEATS} runs; OCCT loop timed on {OCC_POINTS:,} points per set\n")
+    print(f"best of {REPEATS} runs; OCCT loop timed on at most {OCC_POINTS:,} points per set\n")
     header = (
         "| curve | points | cadbertrand | (a) scipy + numpy | (b) OCCT loop "
         "| vs (a) | vs (b) |\n|---|---:|---:|---:|---:|---:|---:|"
@@ -92,22 +134,26 @@ def main() -> None:
         spl = BSpline(curve.knots, curve.control_points, curve.degree)
         geom = to_occ(curve)
         a, b = curve.domain
-        for n in (10**5, 10**6):
-            u = np.linspace(a, b, n)
+        for n in (1, 10, 1000, 10**5, 10**6):
+            u = np.linspace(a, b, n) if n > 1 else np.array([0.3 * a + 0.7 * b])
             sub = u[:: max(1, n // OCC_POINTS)][:OCC_POINTS]
             times: dict[str, list[float]] = {"ours": [], "scipy": [], "occ": []}
             frenet(curve, u)  # warm-up: first-touch allocation of the result arrays
+            small = n <= 1000
+            timer = per_call if small else best
             for _ in range(REPEATS):
-                times["ours"].append(best(frenet, curve, u))
-                times["scipy"].append(best(scipy_frames, spl, u))
-                times["occ"].append(best(occ_frames, geom, sub))
-            ours = n / min(times["ours"])
-            sci = n / min(times["scipy"])
-            occ = sub.size / min(times["occ"])
-            print(
-                f"| {name} | {n:,} | {ours:,.0f}/s | {sci:,.0f}/s | {occ:,.0f}/s "
-                f"| {ours / sci:.1f}x | {ours / occ:.0f}x |"
-            )
+                times["ours"].append(timer(frenet, curve, u))
+                times["scipy"].append(timer(scipy_frames, spl, u))
+                times["occ"].append(timer(occ_frames, geom, sub))
+            ours = min(times["ours"])
+            sci = min(times["scipy"])
+            occ = min(times["occ"]) * n / sub.size  # the loop's cost for all n points
+            if small:
+                cells = f"{ours * 1e6:,.1f} us | {sci * 1e6:,.1f} us | {occ * 1e6:,.1f} us"
+            else:
+                cells = f"{n / ours:,.0f}/s | {n / sci:,.0f}/s | {n / occ:,.0f}/s"
+            print(f"| {name} | {n:,} | {cells} | {sci / ours:.2f}x | {occ / ours:.2f}x |")
+    memory(cases["helix (degree 12, 90 poles)"])
 
 
 if __name__ == "__main__":

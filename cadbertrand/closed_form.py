@@ -19,10 +19,11 @@ derivatives at a clamped start are those of the homogeneous curve divided out, a
 ``b_2 - b_1``, ``b_3 - b_2``): ``kappa`` gains ``w_0 w_2 / w_1^2`` and ``tau``
 ``w_0 w_3 / (w_1 w_2)`` (mirrored at the end); ``T``, ``B`` are unchanged.
 
-Each piece is cut from the span's own control points in the span's local
-coordinates (relative to a control point, scaled by a power of two; see
-:func:`cadbertrand.bspline.local_derivatives`), so distant and extreme curves keep
-their digits. ``N`` is formed as ``B x T``, the unit vector the printed normal of
+Each piece is cut exactly: the de Boor triangle of the span's control points runs
+in rational arithmetic on the float data, and only the first leg, the cross
+product and the determinant of the piece's legs are rounded, once, in coordinates
+and parameters scaled by powers of two (so distant and extreme curves keep their
+digits; see ``_exact_legs``). ``N`` is formed as ``B x T``, the unit vector the printed normal of
 Thms 3.3/3.4 equals, without its ``1/tan Phi`` cancellation. Which parameters have
 a normal (``valid``) is decided by the default path's rounding-aware test, shared
 with it. This is a per-parameter reference path; :func:`cadbertrand.frenet`'s
