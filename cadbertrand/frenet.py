@@ -287,7 +287,25 @@ def frenet(
         from .closed_form import frenet_closed_form
 
         frame = frenet_closed_form(curve, u, curvature_rtol)
+    elif scalar:
+        return _scalar_frame(curve, u, curvature_rtol)
     else:
         frame = _frame(curve, u, curvature_rtol)
     frame = _freeze(frame)
     return _unwrap(frame) if scalar else frame
+
+
+def _scalar_frame(
+    curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float
+) -> FrenetFrame:
+    """One parameter on the small-query path, built as the scalar-shaped frame directly
+    (what ``_unwrap`` of the one-element frame gives, without building that first)."""
+    cols = frame_lists(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL)
+    vecs = []
+    for col in cols[:4]:
+        v = np.array(col[0], dtype=np.float64)
+        v.setflags(write=False)
+        vecs.append(v)
+    nums = (np.float64(col[0]) for col in cols[4:7])
+    flags = (np.bool_(col[0]) for col in cols[7:])
+    return FrenetFrame(np.float64(u[0]), *vecs, *nums, *flags)
