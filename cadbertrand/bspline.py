@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .curve import BSplineCurve
-from .errors import ParameterError
+from .errors import DegenerateGeometryError, ParameterError
 
 __all__ = [
     "check_parameters",
@@ -211,6 +211,13 @@ class _SpanTable:
             self.loc, self.w = loc, w
         level = np.concatenate(cols, axis=2)  # (S, d + 1, cols)
         a, b = curve.domain
+        with np.errstate(over="ignore"):
+            reach = float(k[-1] - k[0])
+        if not np.isfinite(reach):
+            raise DegenerateGeometryError(
+                f"the knots span [{float(k[0])!r}, {float(k[-1])!r}], whose length is not "
+                "representable as a float"
+            )
         self.pexp = int(np.frexp(b - a)[1])
         top = min(order, d)
         nb = 2  # bound columns, last

@@ -180,6 +180,14 @@ def test_knots_near_1e300():
     assert np.allclose(far.curvature, base.curvature, rtol=1e-14, atol=0)
 
 
+def test_knot_range_beyond_floats_is_refused():
+    """Knots from -1e308 to 1e308: every knot difference across the domain overflows;
+    the old path reported zero speed. Refused with a message."""
+    c = BSplineCurve(3, [-1e308] * 4 + [1e308] * 4, np.eye(4, 3))
+    with pytest.raises(DegenerateGeometryError, match="not representable"):
+        frenet(c, 0.0)
+
+
 def test_unrepresentable_speed_is_refused():
     """A size of 1e300 run over a domain of 1e-300: the speed is not a float. Refused."""
     c = BSplineCurve(3, np.r_[np.zeros(4), np.ones(4)] * 1e-300, np.eye(4, 3) * 1e300)
