@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from .bspline import check_parameters, local_derivatives
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError
-from .pointwise import SMALL_QUERY, frame_lists
+from .pointwise import SMALL_QUERY, SMALL_QUERY_RATIONAL, frame_lists
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
@@ -213,7 +213,7 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
     """The default path: local derivatives (:func:`local_derivatives`) assembled, in
     chunks of ``_CHUNK`` parameters streamed into preallocated fields; up to
     ``SMALL_QUERY`` parameters on Python floats (:mod:`cadbertrand.pointwise`)."""
-    if u.size <= SMALL_QUERY:
+    if u.size <= (SMALL_QUERY_RATIONAL if curve.is_rational else SMALL_QUERY):
         point, tangent, normal, binormal, kappa, tau, speed, valid, regular = frame_lists(
             curve, u, curvature_rtol, DEFAULT_SPEED_RTOL
         )

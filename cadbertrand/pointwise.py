@@ -6,7 +6,8 @@ numpy's per-call overhead: at one parameter numpy spends most of its time dispat
 some hundreds of calls on one-element arrays. The operations are the same and in the
 same order, so the results equal the vectorized path's to a few ulps (the vectorized
 path may sum a span's products in another order). :func:`cadbertrand.frenet` takes
-this path by itself below ``SMALL_QUERY`` parameters.
+this path by itself up to ``SMALL_QUERY`` parameters (``SMALL_QUERY_RATIONAL``
+for rational curves).
 """
 
 from __future__ import annotations
@@ -21,11 +22,15 @@ from .bspline import _span_table
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError
 
-__all__ = ["SMALL_QUERY", "frame_lists"]
+__all__ = ["SMALL_QUERY", "SMALL_QUERY_RATIONAL", "frame_lists"]
 
-#: Up to this many parameters :func:`cadbertrand.frenet` evaluates per parameter on
-#: Python floats (measured crossover with the vectorized path, benchmarks/frames.py).
+#: Up to this many parameters :func:`cadbertrand.frenet` evaluates an integral curve
+#: per parameter on Python floats: the measured crossover with the vectorized path
+#: (helix, degree 12: 224 against 334 us at 8 parameters, 437 against 359 us at 16;
+#: 200-pole cubic: 108/170 us at 8, 193/162 us at 16).
 SMALL_QUERY = 12
+#: The same for rational curves (rational cubic: 324 against 315 us at 8 parameters).
+SMALL_QUERY_RATIONAL = 8
 
 _U = 2.0**-53
 _NAN = float("nan")

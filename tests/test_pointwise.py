@@ -15,7 +15,7 @@ import numpy as np
 from hypothesis import given
 
 from cadbertrand import frenet, load_curve
-from cadbertrand.pointwise import SMALL_QUERY
+from cadbertrand.pointwise import SMALL_QUERY_RATIONAL
 
 from .conftest import curves, sample_parameters
 
@@ -42,7 +42,7 @@ def _same(f, g, n: int, ulps: float, scale: float) -> None:
 
 @given(curves(min_degree=1, max_degree=12, rational=None, clamped=None))
 def test_small_query_equals_the_gathered_vectorized_path(curve):
-    u = sample_parameters(curve, n=5)[:SMALL_QUERY]
+    u = sample_parameters(curve, n=5)[:SMALL_QUERY_RATIONAL]
     f = frenet(curve, u)
     g = frenet(curve, np.r_[u, u, u])  # past the threshold, few per span: gathered
     _same(f, g, u.size, 0.0, curve.scale)
@@ -51,7 +51,7 @@ def test_small_query_equals_the_gathered_vectorized_path(curve):
 @given(curves(min_degree=1, max_degree=12, rational=None, clamped=None))
 def test_small_query_equals_the_grouped_vectorized_path(curve):
     a, b = curve.domain
-    u = np.r_[a, b, np.random.default_rng(0).uniform(a, b, SMALL_QUERY - 2)]
+    u = np.r_[a, b, np.random.default_rng(0).uniform(a, b, SMALL_QUERY_RATIONAL - 2)]
     f = frenet(curve, u)
     g = frenet(curve, np.r_[u, np.linspace(a, b, 3000)])  # many per span: grouped
     _same(f, g, u.size, 1e4, curve.scale)
