@@ -50,31 +50,16 @@ class PairCheck:
         return {k: (float(v) if isinstance(v, float) else v) for k, v in self.__dict__.items()}
 
 
-def _meeting_parameters(
+def _bisect(
     b: BSplineCurve,
-    sb: NDArray[np.float64],
-    pb: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    h_lo: NDArray[np.float64],
     origin: NDArray[np.float64],
     tangent: NDArray[np.float64],
-    binormal: NDArray[np.float64],
 ) -> NDArray[np.float64]:
-    """For each row of ``origin``/``tangent``/``binormal`` ((m, 3) float), the parameter of
-    ``b`` where it crosses that normal plane nearest the normal line ((m,) float).
-
-    Crossings are bracketed on the samples ``sb`` of ``b`` (points ``pb``); of several, the bracket
-    nearest the line is kept, and all brackets are refined together by bisection
-    (60 halvings: below the parameter's rounding). Without a crossing, the sample
-    nearest the line is returned.
-    """
-    rel = pb[None, :, :] - origin[:, None, :]  # (m, M, 3)
-    h = np.einsum("ijk,ik->ij", rel, tangent)
-    off = np.abs(np.einsum("ijk,ik->ij", rel, binormal))
-    change = h[:, :-1] * h[:, 1:] <= 0
-    near = np.minimum(off[:, :-1], off[:, 1:])
-    j = np.argmin(np.where(change, near, np.inf), axis=1)
-    found = change[np.arange(j.size), j]
-    lo, hi = sb[j], sb[j + 1]
-    h_lo = h[np.arange(j.size), j]
+    """Refine brackets ``[lo, hi]`` of a sign change of ``h(s) = (b(s) - origin) . tangent``
+    (60 halvings: below the parameter's rounding)."""
     for _ in range(60):
         mid = 0.5 * (lo + hi)
         h_mid = np.einsum("ij,ij->i", evaluate(b, mid) - origin, tangent)
@@ -82,8 +67,63 @@ def _meeting_parameters(
         lo = np.where(left, mid, lo)
         h_lo = np.where(left, h_mid, h_lo)
         hi = np.where(left, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def _meeting_parameters(
+    b: BSplineCurve,
+    sb: NDArray[np.float64],
+    pb: NDArray[np.float64],
+    origin: NDArray[np.float64],
+    tangent: NDArray[np.float64],
+    binormal: NDArray[np.float64],
+    tol: float,
+) -> NDArray[np.float64]:
+    """For each row of ``origin``/``tangent``/``binormal`` ((m, 3) float), the parameter of
+    ``b`` where ``a``'s normal line meets it, nearest the corresponding point of ``a``
+    ((m,) float).
+
+    Crossings of the normal plane are bracketed on the samples ``sb`` of ``b`` (points
+    ``pb``). A normal line can meet ``b`` more than once (the line through a circle's
+    point and its centre meets a concentric circle twice), so of the brackets whose
+    chord passes the line within its own length of the closest one, the crossing
+    nearest ``origin`` along the line is taken; that one and the crossing nearest the
+    line are refined by bisection, and the nearer of the two that meets the line
+    (within rounding of the closer miss) wins. An end of ``b`` within ``tol`` of the
+    plane counts as a crossing. Without a crossing, the sample nearest the line is
+    returned.
+    """
+    rows = np.arange(origin.shape[0])
+    rel = pb[None, :, :] - origin[:, None, :]  # (m, M, 3)
+    h = np.einsum("ijk,ik->ij", rel, tangent)
+    # an end of b within tol of the normal plane meets it (the seam of a closed curve,
+    # where the crossing may fall just outside b's domain)
+    ends = h[:, [0, -1]]
+    ends[np.abs(ends) <= tol] = 0.0
+    h[:, [0, -1]] = ends
+    off = np.einsum("ijk,ik->ij", rel, binormal)
+    change = h[:, :-1] * h[:, 1:] <= 0
+    # the chord's crossing of the normal plane: its distance from the line and from origin
+    dh = h[:, :-1] - h[:, 1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(dh != 0, h[:, :-1] / dh, 0.5)
+    cross = rel[:, :-1] + s[..., None] * (rel[:, 1:] - rel[:, :-1])
+    miss = np.abs(np.einsum("ijk,ik->ij", cross, binormal))
+    reach = np.linalg.norm(cross, axis=2)
+    chord = np.linalg.norm(np.diff(pb, axis=0), axis=1)
+    miss = np.where(change, miss, np.inf)
+    closest = np.argmin(miss, axis=1)
+    found = np.isfinite(miss[rows, closest])
+    plausible = miss <= miss[rows, closest][:, None] + chord[None, :]
+    nearest = np.argmin(np.where(plausible, reach, np.inf), axis=1)
+    picks = []
+    for j in (nearest, closest):
+        picks.append(_bisect(b, sb[j], sb[j + 1], h[rows, j], origin, tangent))
+    line_miss = [np.abs(np.einsum("ij,ij->i", evaluate(b, p) - origin, binormal)) for p in picks]
+    use_near = line_miss[0] <= np.maximum(line_miss[1], tol)
+    best = np.where(use_near, picks[0], picks[1])
     fallback = sb[np.argmin(np.hypot(h, off), axis=1)]
-    return np.where(found, 0.5 * (lo + hi), fallback)
+    return np.where(found, best, fallback)
 
 
 def check_pair(
@@ -121,7 +161,9 @@ def check_pair(
     pb = evaluate(b, sb)
     s = np.concatenate(
         [
-            _meeting_parameters(b, sb, pb, fa.point[blk], fa.tangent[blk], fa.binormal[blk])
+            _meeting_parameters(
+                b, sb, pb, fa.point[blk], fa.tangent[blk], fa.binormal[blk], tol
+            )
             for blk in np.array_split(keep, max(1, keep.size // 256))
         ]
     )

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .bounds import curvature_reaches
 from .curve import BSplineCurve
 from .errors import CurveError, InputFileError
 from .frenet import frenet
@@ -35,9 +36,11 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
     Raises
     ------
     CurveError
-        For a non-positive radius, a tangent undefined at the start, or a sweep
-        OCCT cannot close (for example a radius beyond the radius of curvature,
-        where the tube would intersect itself).
+        For a non-positive radius, a tangent undefined at the start, a radius
+        that reaches the smallest radius of curvature anywhere (decided with the
+        guaranteed per-span bound of :func:`cadbertrand.bounds.curvature_reaches`,
+        not by sampling: the tube would intersect itself), or a sweep OCCT cannot
+        close.
     """
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
     from OCP.BRepCheck import BRepCheck_Analyzer
@@ -52,12 +55,14 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
         raise CurveError(
             "the tangent is undefined at the start of the curve: cannot place the tube"
         )
-    f = frenet(curve, np.linspace(*curve.domain, 257))
-    kmax = float(np.nanmax(f.curvature))
-    if kmax * radius >= 1.0:
+    # a guaranteed bound per span, not samples: a peak between samples counts too
+    where = curvature_reaches(curve, 1.0 / radius)
+    if where is not None:
+        at = frenet(curve, where)
+        rho = 1.0 / float(at.curvature) if at.regular and at.curvature > 0 else 0.0
         raise CurveError(
-            f"tube radius {radius:g} exceeds the smallest radius of curvature "
-            f"{1 / kmax:.6g}: the tube would intersect itself"
+            f"tube radius {radius:g} reaches the radius of curvature ({rho:.6g} at "
+            f"t = {where:.9g}): the tube would intersect itself"
         )
     spine = BRepBuilderAPI_MakeWire(to_occ_edge(curve)).Wire()
     axis = gp_Ax2(gp_Pnt(*start.point.tolist()), gp_Dir(*start.tangent.tolist()))
