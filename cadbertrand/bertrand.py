@@ -31,7 +31,7 @@ from .curve import BSplineCurve
 from .errors import CurveError, DegenerateGeometryError, ParameterError
 from .frenet import frenet
 
-__all__ = ["pair_at", "rotation_about"]
+__all__ = ["chosen_control_points", "pair_at", "rotation_about"]
 
 At = float | str
 
@@ -78,6 +78,38 @@ def _through_points(through: ArrayLike | None, count: int) -> NDArray[np.float64
     if p.shape != (count, 3) or not np.all(np.isfinite(p)):
         raise ParameterError(f"through must be one finite 3-D point per contact ({count})")
     return p
+
+
+def _leading_blocks(curve: BSplineCurve, u: NDArray[np.float64]) -> list[NDArray[np.float64]]:
+    """Per contact, the ``(3, n + 1)`` map from control points to the leading points."""
+    return [leading_points_matrix(curve, float(t), 3) for t in u]
+
+
+def _chosen(blocks: list[NDArray[np.float64]]) -> NDArray[np.intp]:
+    return np.flatnonzero(np.any(np.vstack(blocks) != 0.0, axis=0))
+
+
+def chosen_control_points(curve: BSplineCurve, at: At | Sequence[At]) -> tuple[int, ...]:
+    """The indices of the control points :func:`pair_at` chooses for the contacts ``at``.
+
+    Those that move the contact's leading de Boor points: at a clamped end the three
+    end points, elsewhere ``c_{r-d} .. c_r`` of the contact's span (at most
+    ``d + 1`` consecutive indices per contact). All other control points are the
+    template's. A chosen point can keep its template position where the least
+    change leaves it.
+
+    Parameters
+    ----------
+    curve : BSplineCurve
+    at : 'start', 'end', float, or a sequence of them
+        As for :func:`pair_at`.
+
+    Returns
+    -------
+    tuple of int
+        Sorted indices into ``curve.control_points``.
+    """
+    return tuple(int(i) for i in _chosen(_leading_blocks(curve, _resolve(curve, at))))
 
 
 def pair_at(
@@ -164,19 +196,17 @@ def pair_at(
     elif template.degree != curve.degree or not np.array_equal(template.knots, curve.knots):
         raise CurveError("the template must have the curve's degree and knot vector")
 
-    blocks, targets = [], []
-    for i, t in enumerate(u):
-        a = leading_points_matrix(curve, float(t), 3)
+    blocks, targets = _leading_blocks(curve, u), []
+    for i, a in enumerate(blocks):
         p0, p1, p2 = a @ curve.control_points
         rot = rotation_about(frame.normal[i], thetas[i])
         leg1 = rot @ (p1 - p0)
         q1 = q0[i] + leg1
         q2 = q1 + ks[i] * leg1 + rot @ (p2 - p1)
-        blocks.append(a)
         targets.append(np.stack([q0[i], q1, q2]))
     a_all = np.vstack(blocks)
     q_all = np.vstack(targets)
-    cols = np.flatnonzero(np.any(a_all != 0.0, axis=0))
+    cols = _chosen(blocks)
     a_sub = a_all[:, cols]
     base = template.control_points
     rhs = q_all - a_all @ base

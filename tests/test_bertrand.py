@@ -22,6 +22,7 @@ from cadbertrand import (
     pair_at,
     to_occ,
 )
+from cadbertrand.bertrand import chosen_control_points
 from cadbertrand.bspline import find_spans
 
 from .conftest import angle, curves, occ_apparatus
@@ -195,3 +196,50 @@ def test_refusals():
         pair_at(CUBIC, "middle")
     with pytest.raises(ParameterError, match="offset or through"):
         pair_at(CUBIC, "start", offset=1.0, through=[0, 0, 0])
+
+
+@given(
+    curves(min_degree=2, max_degree=9, rational=None, clamped=None),
+    st.sampled_from(["start", "end", "inside", "knot"]),
+    st.floats(0.05, 0.95),
+    st.floats(-np.pi, np.pi),
+)
+def test_chosen_control_points_are_what_the_construction_moves(curve, where, frac, theta):
+    at, t = _contact(curve, where, frac)
+    assume(bool(frenet(curve, t).valid))
+    chosen = chosen_control_points(curve, at)
+    d = curve.degree
+    # at most d + 1 consecutive indices (three at a clamped end)
+    assert 1 <= len(chosen) <= d + 1
+    assert list(chosen) == list(range(chosen[0], chosen[-1] + 1))
+    if (at == "start" and curve.clamped_start) or (at == "end" and curve.clamped_end):
+        assert len(chosen) == 3
+    # with a template of its own, every other control point is the template's, exactly
+    template = curve.with_control_points(
+        np.random.default_rng(0).normal(size=curve.control_points.shape)
+    )
+    second = pair_at(curve, at, theta=theta, template=template)
+    others = np.setdiff1d(np.arange(curve.n_control_points), chosen)
+    assert np.array_equal(second.control_points[others], template.control_points[others])
+
+
+def test_pair_command_names_the_chosen_control_points(tmp_path):
+    # the case: the degree-12 helix at t = 8.03 once listed 38 indices
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("build123d")
+    out = tmp_path / "p.json"
+    args = ["pair", "example:helix", "--at", "8.03", "--theta", "0.5", "-o", str(out), "--json"]
+    res = subprocess.run(
+        [str(Path(sys.executable).with_name("cadbertrand")), *args],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    chosen = json.loads(res.stdout)["chosen"]
+    helix = load_curve("example:helix")
+    r = int(find_spans(helix, np.array([8.03]))[0])
+    assert chosen == list(range(r - 12, r + 1))

@@ -23,7 +23,7 @@ __all__ = ["add_pair_commands"]
 
 
 def _cmd_pair(args: argparse.Namespace) -> int:
-    from ..bertrand import pair_at
+    from ..bertrand import chosen_control_points, pair_at
 
     out = curve_output(args.output)
     curve = load_curve(args.curve)
@@ -34,8 +34,7 @@ def _cmd_pair(args: argparse.Namespace) -> int:
     mate = pair_at(curve, at, theta=args.theta, k=args.k, offset=args.offset, through=through)
     u = resolve_parameters(curve, args.at, None)
     f1, f2 = frenet(curve, u), frenet(mate, u)
-    moved = curve.translated(f2.point[0] - f1.point[0])  # the default template (Thm 3.9)
-    changed = np.flatnonzero(np.any(mate.control_points != moved.control_points, axis=1))
+    changed = list(chosen_control_points(curve, at))  # what the construction chose
     write_curve(mate, out, "bertrand-pair")
     angles = np.arctan2(
         np.linalg.norm(np.cross(f1.normal, f2.normal), axis=1),
@@ -46,14 +45,14 @@ def _cmd_pair(args: argparse.Namespace) -> int:
             {"t": float(t), "point": f2.point[i].tolist(), "normal_angle": float(angles[i])}
             for i, t in enumerate(u)
         ]
-        print(dumps_json({"contacts": contacts, "chosen": changed.tolist(), "output": out}))
+        print(dumps_json({"contacts": contacts, "chosen": changed, "output": out}))
         return 0
     for i, t in enumerate(u):
         print(
             f"t = {t:.12g}: second curve through {fmt_vec(f2.point[i])}, "
             f"angle between the normals {angles[i]:.3g} rad"
         )
-    print(f"control points chosen (the rest are the first curve's, translated): {changed.tolist()}")
+    print(f"control points chosen (the rest are the first curve's, translated): {changed}")
     print(f"wrote {out}")
     return 0
 
