@@ -28,6 +28,9 @@ __all__ = ["bezier_pieces", "curvature_reaches"]
 
 #: Relative slack on the bound for the rounding of the coefficients.
 ROUNDING_SLACK = 1e-9
+#: A sampled curvature within this relative distance of the limit counts as reaching it
+#: (rounding of the curvature itself), so a circle at its own radius is decided at once.
+SAMPLE_RTOL = 1e-10
 
 
 def bezier_pieces(curve: BSplineCurve) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -140,7 +143,8 @@ def curvature_reaches(curve: BSplineCurve, limit: float, max_depth: int = 40) ->
 
     None is a guarantee: on every piece the bound of the module docstring is below
     ``limit``. Otherwise the parameter returned is a sample where the curvature is
-    at least ``limit``, or where the speed vanishes, or, if ``max_depth`` halvings
+    at least ``limit`` (to :data:`SAMPLE_RTOL`), or where the speed vanishes, or, if
+    ``max_depth`` halvings
     leave a piece undecided (the largest curvature is within a hair of ``limit``),
     that piece's sample of largest curvature.
 
@@ -158,7 +162,7 @@ def curvature_reaches(curve: BSplineCurve, limit: float, max_depth: int = 40) ->
         f = frenet(curve, np.r_[intervals[:, 0], mids, intervals[:, 1]])
         kappa = np.where(f.regular, f.curvature, np.inf)
         kappa = np.nan_to_num(kappa, nan=np.inf)
-        hit = np.flatnonzero(kappa >= limit)
+        hit = np.flatnonzero(kappa >= limit * (1.0 - SAMPLE_RTOL))
         if hit.size:
             return float(f.t[hit[np.argmax(kappa[hit])]])
         open_ = _bound(intervals, pts) >= limit

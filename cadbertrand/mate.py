@@ -19,10 +19,12 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from .bspline import evaluate
+from .bounds import curvature_reaches
+from .bspline import derivatives
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
+from .mate_fit import CHUNK, Fit, Search, Target, frames, line_angles
 
 __all__ = [
     "Classification",
@@ -31,10 +33,21 @@ __all__ = [
     "MateResult",
     "bertrand_mate",
     "classify",
+    "line_angles",
 ]
 
 #: Relative tolerance for "constant" curvature and torsion and for ``a kappa + b tau = 1``.
 SHAPE_RTOL = 1e-6
+#: The most least-squares fits one mate may take, over all its candidates.
+MAX_FITS = 120
+#: The pole budget of a mate: this many, plus :data:`POLES_PER_POLE` per control
+#: point of the curve.
+POLE_FLOOR = 256
+POLES_PER_POLE = 32
+#: About the most parameters in the report's (and the classification's) sampling.
+REPORT_SAMPLES = 400_000
+import os
+SEED = os.environ.get("SEED", "1") == "1"
 
 
 class CurveKind(enum.Enum):
@@ -90,18 +103,36 @@ def classify(curve: BSplineCurve, rtol: float = SHAPE_RTOL, samples: int = 64) -
 
     Planarity is read from the control points (a B-spline, rational or not, lies in
     a plane iff its control points do); the rest from curvature and torsion at
-    ``samples`` points per knot span.
+    ``samples`` points per knot span (fewer on curves of very many spans, at least 4).
     """
+    spans = max(int(np.unique(curve.knots).size) - 1, 1)
+    t = check_samples(curve, max(4, min(samples, REPORT_SAMPLES // spans)))
+    parts = frames(curve, t)
+    return _classify(
+        curve,
+        np.concatenate([f.curvature for f in parts]),
+        np.concatenate([f.torsion for f in parts]),
+        np.concatenate([f.valid for f in parts]),
+        rtol,
+    )
+
+
+def _classify(
+    curve: BSplineCurve,
+    kappa: NDArray[np.float64],
+    tau: NDArray[np.float64],
+    valid: NDArray[np.bool_],
+    rtol: float,
+) -> Classification:
+    """:func:`classify` from curvature and torsion sampled along the curve."""
     pts = curve.control_points
     centred = pts - pts.mean(axis=0)
     sv = np.linalg.svd(centred, compute_uv=False)
     flat = float(sv[-1] / sv[0]) if sv[0] > 0 else 0.0
     if flat <= 1e-10:
         return Classification(CurveKind.PLANAR, None, None, flat)
-    f = frenet(curve, check_samples(curve, samples))
-    if not f.valid.all():
+    if not valid.all():
         return Classification(CurveKind.NOT_BERTRAND, None, None, float("inf"))
-    kappa, tau = f.curvature, f.torsion
     spread_k = float(np.ptp(kappa) / np.mean(kappa))
     spread_t = float(np.ptp(tau) / max(np.mean(np.abs(tau)), np.finfo(float).tiny))
     if spread_k <= rtol and spread_t <= rtol:
@@ -178,11 +209,13 @@ class MateResult(NamedTuple):
     report: MateReport
 
 
-def _require_normal(curve: BSplineCurve, t: NDArray[np.float64]) -> None:
-    """Refuse curves whose normal vanishes or flips inside, naming the intervals."""
-    f = frenet(curve, t)
-    flips = np.flatnonzero(np.einsum("ij,ij->i", f.normal[1:], f.normal[:-1]) < 0)
-    bad = np.flatnonzero(~f.valid)
+def _require_normal_from(
+    t: NDArray[np.float64], valid: NDArray[np.bool_], normal: NDArray[np.float64]
+) -> None:
+    """Refuse curves whose normal vanishes or flips inside, naming the intervals
+    (from the frames at the sorted parameters ``t``)."""
+    flips = np.flatnonzero(np.einsum("ij,ij->i", normal[1:], normal[:-1]) < 0)
+    bad = np.flatnonzero(~valid)
     where = sorted(
         {(float(t[max(i - 1, 0)]), float(t[min(i + 1, t.size - 1)])) for i in bad}
         | {(float(t[i]), float(t[i + 1])) for i in flips}
@@ -197,7 +230,7 @@ def _require_normal(curve: BSplineCurve, t: NDArray[np.float64]) -> None:
         spans = ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in merged[:5])
         raise DegenerateGeometryError(
             f"the curvature vanishes inside the curve, where the normal flips or is undefined: "
-            f"t in {spans}; split the curve there"
+            f"t in {spans}; split the curve there (cadbertrand.normal_pieces gives the pieces)"
         )
 
 
@@ -208,21 +241,37 @@ def _require_continuous_normal(
     and not G2 either): there ``alpha + lambda N`` itself jumps, by about
     ``|lambda|`` times the angle. A jump within ``angle_tol`` that moves the offset
     by no more than ``tol`` passes (build123d's helix: 1e-10 rad)."""
-    from .bspline import left_piece
-
     a, b = curve.domain
     k = curve.knots
     values, counts = np.unique(k[(k > a) & (k < b)], return_counts=True)
-    for t in values[counts >= curve.degree - 1]:
-        right = frenet(curve, float(t))
-        left = frenet(left_piece(curve, float(t)), float(t))
-        jump = float(line_angles(right.normal[None], left.normal[None])[0])
-        if not right.valid or not left.valid or jump > angle_tol or abs(distance) * jump > tol:
-            raise DegenerateGeometryError(
-                f"the principal normal jumps by {jump:.3g} rad at the knot t = {float(t)!r} "
-                "(the curve is not G2 there), so alpha + lambda N jumps too; split the curve "
-                "at that knot"
-            )
+    at = values[counts >= curve.degree - 1]
+    if not at.size:
+        return
+    reverse = _reversed(curve)  # its right-hand limits are the curve's left-hand ones
+    right = frenet(curve, at)
+    left = frenet(reverse, np.clip((a + b) - at, a, b))
+    jumps = line_angles(right.normal, left.normal)
+    ok = right.valid & left.valid & (jumps <= angle_tol) & (abs(distance) * jumps <= tol)
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        i = int(bad[0])
+        raise DegenerateGeometryError(
+            f"the principal normal jumps by {float(jumps[i]):.3g} rad at the knot "
+            f"t = {float(at[i])!r} (the curve is not G2 there), so alpha + lambda N jumps "
+            "too; split the curve at that knot (cadbertrand.normal_pieces gives the pieces)"
+        )
+
+
+def _number(name: str, value: object, positive: bool = False) -> float:
+    """``value`` as a finite float (and > 0 if ``positive``), else a ParameterError."""
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not np.isfinite(x) or (positive and x <= 0):
+        kind = "a positive number" if positive else "a finite number"
+        raise ParameterError(f"{name} must be {kind}, got {value!r}")
+    return x
 
 
 def _mate_knots(curve: BSplineCurve, degree: int) -> NDArray[np.float64]:
@@ -237,107 +286,62 @@ def _mate_knots(curve: BSplineCurve, degree: int) -> NDArray[np.float64]:
     return np.r_[np.full(degree + 1, a), inner, np.full(degree + 1, b)]
 
 
-def _fit(
-    target_t: NDArray[np.float64], target: NDArray[np.float64], knots: NDArray[np.float64], p: int
-) -> BSplineCurve:
-    from scipy.interpolate import make_lsq_spline  # 0.5 s to import: only when fitting
+def _require_regular_mate(
+    curve: BSplineCurve,
+    kind: CurveKind,
+    distance: float,
+    t: NDArray[np.float64],
+    kappa: NDArray[np.float64],
+    tau: NDArray[np.float64],
+) -> None:
+    """Refuse a mate that is not a regular curve.
 
-    spl = make_lsq_spline(target_t, target, knots, p)
-    return BSplineCurve(p, knots, spl.c)
-
-
-def _gauss_samples(knots: NDArray[np.float64], count: int) -> NDArray[np.float64]:
-    g, _ = np.polynomial.legendre.leggauss(count)
-    br = np.unique(knots)
-    mid, half = (br[1:] + br[:-1]) / 2, np.diff(br) / 2
-    return np.r_[br[0], (mid[:, None] + np.outer(half, g)).ravel(), br[-1]]
-
-
-def line_angles(n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Angles (rad) between the lines of unit vectors ``n1``, ``n2`` ((m, 3) float)."""
-    dots = np.abs(np.einsum("ij,ij->i", n1, n2))
-    return np.arctan2(np.linalg.norm(np.cross(n1, n2), axis=1), dots)
-
-
-class _Target:
-    """``alpha + lambda N`` and ``N`` at a growing set of check parameters (sorted)."""
-
-    def __init__(self, curve: BSplineCurve, distance: float, t: NDArray[np.float64]) -> None:
-        self.curve, self.distance = curve, distance
-        self.t = np.empty(0)
-        self.points = np.empty((0, 3))
-        self.normals = np.empty((0, 3))
-        self.extend(t)
-
-    def __call__(self, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        f = frenet(self.curve, t)
-        return f.point + self.distance * f.normal, f.normal
-
-    def extend(self, t: NDArray[np.float64]) -> None:
-        fresh = np.setdiff1d(t, self.t)
-        if not fresh.size:
+    ``(alpha + lambda N)' = |alpha'| ((1 - lambda kappa) T + lambda tau B)`` (Frenet):
+    the mate's speed vanishes where ``lambda kappa = 1`` and ``tau = 0``. Along a
+    planar curve (``tau = 0``) that is wherever ``lambda kappa`` reaches 1, decided
+    with the guaranteed per-span curvature bound (a circle at its own radius
+    collapses to its centre, refused at once). Elsewhere the speed ratio
+    ``sigma = |(1 - lambda kappa, lambda tau)|`` is followed between the check
+    samples (linearly) and refused where it comes within ``1e-6`` of zero.
+    """
+    if distance == 0.0:
+        return
+    if kind is CurveKind.PLANAR:
+        if distance < 0.0:
+            return  # lambda kappa <= 0 < 1
+        where = curvature_reaches(curve, 1.0 / distance)
+        if where is None:
             return
-        points, normals = self(fresh)
-        order = np.argsort(np.r_[self.t, fresh])
-        self.t = np.r_[self.t, fresh][order]
-        self.points = np.r_[self.points, points][order]
-        self.normals = np.r_[self.normals, normals][order]
-
-
-class _Fit(NamedTuple):
-    curve: BSplineCurve
-    deviation: float
-    angle: float
-
-
-def _fit_adaptive(
-    target: _Target,
-    knots: NDArray[np.float64],
-    p: int,
-    tol: float,
-    angle_tol: float | None,
-    max_refinements: int,
-    budget: int,
-) -> _Fit | None:
-    """Least-squares fits on ``knots``, halving every span where a check point misses
-    ``tol`` (or, with ``angle_tol``, where the mate's normal strays from the curve's
-    by more), until none does. None once the fit would need more than ``budget``
-    control points (another candidate already does better). The check sampling
-    grows with the knots so that it stays denser than they are."""
-    for _ in range(max_refinements + 1):
-        if knots.size - p - 1 > budget:
-            return None
-        fit_t = _gauss_samples(knots, p + 2)
-        mate = _fit(fit_t, target(fit_t)[0], knots, p)
-        err = np.linalg.norm(evaluate(mate, target.t) - target.points, axis=1)
-        bad = err > tol
-        angle = 0.0
-        if angle_tol is not None:
-            f = frenet(mate, target.t)
-            angles = np.where(f.valid, line_angles(f.normal, target.normals), np.pi / 2)
-            angle = float(angles.max())
-            bad |= angles > angle_tol
-        if not bad.any():
-            break
-        br = np.unique(knots)
-        hot = np.unique(
-            np.clip(np.searchsorted(br, target.t[bad], side="right") - 1, 0, br.size - 2)
+        f = frenet(curve, where)
+        rho = 1.0 / float(f.curvature) if f.regular and f.curvature > 0 else 0.0
+        raise DegenerateGeometryError(
+            f"the distance {distance:g} reaches the radius of curvature ({rho:.6g} at "
+            f"t = {where:.9g}): there the planar offset alpha + lambda N has zero speed "
+            "(a cusp, or a collapse to the centre) and no normal; a mate needs a distance "
+            "below the smallest radius of curvature"
         )
-        knots = np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2])
-        target.extend(span_samples(np.unique(knots), 8))
-    return _Fit(mate, float(err.max()), angle)
+    u, v = 1.0 - distance * kappa, distance * tau
+    du, dv = np.diff(u), np.diff(v)
+    # the point of each segment (u_i, v_i) -> (u_i+1, v_i+1) nearest the origin
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.clip(-(u[:-1] * du + v[:-1] * dv) / (du * du + dv * dv), 0.0, 1.0)
+    s = np.nan_to_num(s)
+    sigma = np.hypot(u[:-1] + s * du, v[:-1] + s * dv)
+    low = np.flatnonzero(sigma <= 1e-6)
+    if low.size:
+        i = int(low[np.argmin(sigma[low])])
+        raise DegenerateGeometryError(
+            f"the mate alpha + {distance:g} N has (nearly) zero speed near "
+            f"t = {float(t[i] + s[i] * (t[i + 1] - t[i])):.9g}: there lambda kappa = 1 and "
+            "the torsion vanishes, so |(1 - lambda kappa) T + lambda tau B| = 0 (a cusp)"
+        )
 
 
-def _number(name: str, value: object, positive: bool = False) -> float:
-    """``value`` as a finite float (and > 0 if ``positive``), else a ParameterError."""
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        x = float("nan")
-    if not np.isfinite(x) or (positive and x <= 0):
-        kind = "a positive number" if positive else "a finite number"
-        raise ParameterError(f"{name} must be {kind}, got {value!r}")
-    return x
+def _report_samples(curve: BSplineCurve, per_span: int) -> NDArray[np.float64]:
+    """The report's sampling: ``per_span`` points per span, fewer on very long curves
+    (at least 4, at most about :data:`REPORT_SAMPLES` in all)."""
+    spans = max(int(np.unique(curve.knots).size) - 1, 1)
+    return check_samples(curve, max(4, min(per_span, REPORT_SAMPLES // spans)))
 
 
 def bertrand_mate(
@@ -370,21 +374,33 @@ def bertrand_mate(
         rad, within the 1e-4 rad that :func:`cadbertrand.check_pair` asks by default.
         An offset that is no Bertrand mate has other normals; there only ``tol``
         applies.
+    max_refinements : int
+        Halvings of the knot spans per candidate.
+    check_per_span : int
+        Points per knot span of the curve in the report's sampling (fewer on curves
+        of more than 10,000 spans, at least 4).
 
     Returns
     -------
     MateResult
         ``(curve, report)``. The report says what the first curve is and whether the
         pair is a true Bertrand pair; when it is not, a warning says so (the offset
-        is still returned) and a :class:`UserWarning` is issued.
+        is still returned) and a :class:`UserWarning` is issued. Its deviation and
+        normal angle are measured with the project's evaluator on the curve's own
+        sampling and the winning fit's check points together.
 
     Raises
     ------
     DegenerateGeometryError
-        Where the curvature vanishes inside the curve (the interval is named), or
-        where the normal jumps at a knot (the knot is named).
+        Where the curvature vanishes inside the curve (the interval is named),
+        where the normal jumps at a knot (the knot is named), or where the mate
+        would not be regular: ``lambda kappa = 1`` with ``tau = 0`` (a cusp; along a
+        planar curve wherever the distance reaches the radius of curvature).
     ParameterError
-        For a non-finite distance or a non-positive tolerance.
+        For a non-finite distance or a non-positive tolerance, or when no fit
+        within ``tol`` is found within the work bounds (:data:`MAX_FITS` fits, a
+        pole budget of :data:`POLE_FLOOR` + :data:`POLES_PER_POLE` per control point
+        of the curve).
     """
     distance = _number("distance", distance)
     tol = _number("tol", tol, positive=True)
@@ -393,10 +409,16 @@ def bertrand_mate(
     angle_tol = _number("angle_tol", angle_tol, positive=True)
     if curve.degree < 2:
         raise DegenerateGeometryError("a degree-1 curve has no principal normal")
-    check_t = check_samples(curve, check_per_span)
-    _require_normal(curve, check_t)
+    check_t = _report_samples(curve, check_per_span)
+    parts = frames(curve, check_t)
+    kappa = np.concatenate([f.curvature for f in parts])
+    tau = np.concatenate([f.torsion for f in parts])
+    valid = np.concatenate([f.valid for f in parts])
+    normals = np.concatenate([f.normal for f in parts])
+    _require_normal_from(check_t, valid, normals)
     _require_continuous_normal(curve, distance, tol, angle_tol)
-    cls = classify(curve)
+    cls = _classify(curve, kappa, tau, valid, SHAPE_RTOL)
+    _require_regular_mate(curve, cls.kind, distance, check_t, kappa, tau)
     notes: list[str] = []
     if cls.kind in (CurveKind.PLANAR, CurveKind.CIRCULAR_HELIX):
         is_pair = True
@@ -415,52 +437,145 @@ def bertrand_mate(
             "are not the curve's"
         )
 
-    # Candidates in degrees 3..8 and the curve's own: one span refined as needed,
-    # then the curve's breakpoints (with the multiplicities the offset's continuity
-    # needs there). Of those within the tolerances the one with the fewest control
-    # points wins, else the closest; a candidate stops refining once it needs more
-    # control points than the best so far.
-    a, b = curve.domain
-    target = _Target(curve, float(distance), check_t)
-    wanted_angle = angle_tol if is_pair else None
-    degrees = sorted({*range(3, 9), max(curve.degree, 3)})
-    starts = [(p, np.r_[np.full(p + 1, a), np.full(p + 1, b)]) for p in degrees]
-    starts += [(p, _mate_knots(curve, p)) for p in degrees]
-    best: tuple[tuple[int, float], _Fit] | None = None
-    for p, knots in starts:
-        budget = best[0][0] if best is not None and best[0][0] < 10**9 else 10**9
-        fit = _fit_adaptive(target, knots, p, tol, wanted_angle, max_refinements, budget)
-        if fit is None:
-            continue
-        ok = fit.deviation <= tol and (wanted_angle is None or fit.angle <= wanted_angle)
-        key = (fit.curve.n_control_points if ok else 10**9, fit.deviation)
-        if best is None or key < best[0]:
-            best = (key, fit)
-    mate = best[1].curve if best is not None else curve
+    target = Target(curve, float(distance))
+    target._add(check_t)  # the report's sampling, evaluated once (normals checked above)
+    best = _search(curve, target, tol, angle_tol if is_pair else None, max_refinements)
+    mate = best.curve
 
-    # the report: measured afresh on the whole (densest) check sampling
-    err = np.linalg.norm(evaluate(mate, target.t) - target.points, axis=1)
-    f2 = frenet(mate, target.t)
-    angles = line_angles(target.normals[f2.valid], f2.normal[f2.valid])
+    # the report: the project's evaluator on the curve's sampling and the fit's checks
+    report_t = np.union1d(check_t, best.check_t)
+    err, angles, mate_valid = _measure(mate, target, report_t)
     max_angle = float(angles.max()) if angles.size else float("nan")
-    if float(err.max()) > tol:
-        notes.append(f"tolerance {tol:g} not reached: max deviation {float(err.max()):.3g}")
+    if err > tol:
+        notes.append(f"tolerance {tol:g} not reached: max deviation {err:.3g}")
     if is_pair and not max_angle <= angle_tol:
         notes.append(f"normals within {max_angle:.3g} rad, not {angle_tol:g}")
-    if not f2.valid.all():
+    if not mate_valid:
         notes.append("the mate has points without a principal normal (cusps or inflections)")
     for note in notes:
         warnings.warn(note, UserWarning, stacklevel=2)
     report = MateReport(
         distance=float(distance),
         tol=float(tol),
-        max_deviation=float(err.max()),
+        max_deviation=err,
         max_normal_angle=max_angle,
         classification=cls,
         is_bertrand_pair=is_pair,
         degree=mate.degree,
         n_control_points=mate.n_control_points,
-        check_samples=int(target.t.size),
+        check_samples=int(report_t.size),
         warnings=tuple(notes),
     )
     return MateResult(mate, report)
+
+
+#: A relative jump of a curve's first three derivatives at a knot beyond which the
+#: offset has a kink there (its second derivative jumps visibly).
+KINK_RTOL = 1e-3
+
+
+def _reversed(curve: BSplineCurve) -> BSplineCurve:
+    """The curve run backwards, ``t -> a + b - t`` (same normals, derivatives of odd
+    order negated; its right-hand limits are the curve's left-hand ones)."""
+    a, b = curve.domain
+    return BSplineCurve(
+        curve.degree,
+        (a + b) - curve.knots[::-1],
+        curve.control_points[::-1],
+        None if curve.weights is None else curve.weights[::-1],
+    )
+
+
+def _kinked(curve: BSplineCurve, knots: NDArray[np.float64]) -> bool:
+    """Whether a derivative of order 1..3 jumps by more than :data:`KINK_RTOL` of its
+    size at one of the interior ``knots``: there ``alpha + lambda N`` (``N`` holds
+    the second derivative, the offset's own derivative the third) is not smooth."""
+    if not knots.size:
+        return False
+    a, b = curve.domain
+    right = derivatives(curve, knots, 3)
+    left = derivatives(_reversed(curve), np.clip((a + b) - knots, a, b), 3)
+    for j in (1, 2, 3):
+        jump = np.linalg.norm(right[j] - (-1) ** j * left[j], axis=1)
+        if np.any(jump > KINK_RTOL * np.linalg.norm(right[j], axis=1)):
+            return True
+    return False
+
+
+def _search(
+    curve: BSplineCurve,
+    target: Target,
+    tol: float,
+    angle_tol: float | None,
+    max_refinements: int,
+) -> Fit:
+    """Candidates in degrees 3..8 and the curve's own, highest first, from one span
+    and from the curve's breakpoints (with the multiplicities the offset's
+    continuity needs there); of those within the tolerances the one with the fewest
+    control points wins, else the closest."""
+    a, b = curve.domain
+    k = curve.knots
+    breakpoints = np.unique(k[(k >= a) & (k <= b)])
+    budget = POLE_FLOOR + POLES_PER_POLE * curve.n_control_points
+    degrees = sorted({*range(3, 9), max(curve.degree, 3)}, reverse=True)
+    search = Search(
+        target,
+        breakpoints,
+        tol,
+        angle_tol,
+        max_refinements,
+        budget,
+        MAX_FITS,
+        2 * (degrees[0] + 2),
+    )
+    families = [
+        lambda p: np.r_[np.full(p + 1, a), np.full(p + 1, b)],
+        lambda p: _mate_knots(curve, p),
+    ]
+    if breakpoints.size == 2:
+        families = families[:1]  # one span: both families are the same
+    elif _kinked(curve, breakpoints[1:-1]):
+        families = families[1:]  # simple knots cannot follow a kink of the offset
+    elif breakpoints.size > 17:  # many spans: the breakpoints' candidates prune better
+        families.reverse()
+    best: tuple[tuple[float, float], Fit] | None = None
+    for family in families:
+        reached = np.empty(0)  # breakpoints a higher degree of this family added
+        for p in degrees:
+            base = family(p)
+            extra = np.setdiff1d(reached, base) if SEED else np.empty(0)
+            knots = np.sort(np.r_[base, extra])
+            limit = int(best[0][0]) if best is not None and np.isfinite(best[0][0]) else budget
+            fit = search.candidate(knots, p, limit)
+            if fit is None:
+                continue
+            key = (float(fit.curve.n_control_points) if fit.ok else np.inf, fit.deviation)
+            if fit.ok:
+                reached = np.setdiff1d(np.unique(fit.coarser), np.unique(base))
+            if best is None or key < best[0]:
+                best = (key, fit)
+    if best is None:
+        raise ParameterError(
+            f"no fit of alpha + lambda N within tol {tol:g}"
+            + ("" if angle_tol is None else f" and normals within {angle_tol:g} rad")
+            + f" in {search.fits} fits with at most {budget} control points "
+            f"({POLE_FLOOR} + {POLES_PER_POLE} per control point of the curve): loosen tol, "
+            "or split the curve where it bends sharply"
+        )
+    return best[1]
+
+
+def _measure(
+    mate: BSplineCurve, target: Target, t: NDArray[np.float64]
+) -> tuple[float, NDArray[np.float64], bool]:
+    """Largest deviation, the normal-line angles where the mate has a normal, and
+    whether it has one everywhere, at ``t`` (the project's evaluator, in chunks)."""
+    err, angles, valid = 0.0, [], True
+    for i in range(0, t.size, CHUNK):
+        chunk = t[i : i + CHUNK]
+        points, normals = target(chunk)
+        f = frenet(mate, chunk)
+        err = max(err, float(np.linalg.norm(f.point - points, axis=1).max()))
+        angles.append(line_angles(normals[f.valid], f.normal[f.valid]))
+        valid &= bool(f.valid.all())
+    return err, np.concatenate(angles), valid

@@ -1,0 +1,257 @@
+"""Fitting a B-spline to ``alpha + lambda N``: the candidate search behind the mates.
+
+The exact mate ``alpha + lambda N`` of a B-spline is no B-spline, so candidates of
+several degrees are fitted by least squares and each is checked on its own knot
+spans (refined where a check misses), the fewest control points winning:
+
+* the least-squares solve is banded: the design matrix (scipy's
+  ``BSpline.design_matrix``) has ``p + 1`` consecutive entries per row, so the
+  normal equations are a symmetric band of half-width ``p``, solved by banded
+  Cholesky (``scipy.linalg.cholesky_banded``) with one step of iterative refinement,
+  in time and memory linear in the number of control points;
+* every candidate is checked on the spans of its own knots merged with the
+  curve's breakpoints, at the breakpoints and at points crowded toward the span
+  ends, where least-squares errors peak; the target is computed once per
+  parameter and kept (:class:`Target`), and position and normal are checked on the
+  same points;
+* high degrees run first, and a lower degree starts from the knots the higher
+  one had one refinement before it succeeded; a candidate stops when it needs more control points than the best
+  so far, or when its error stops falling (a refinement that does not at least
+  take a fifth off the best error so far, twice running, or one that doubles
+  it while above twice the tolerance), and the number of fits and of control points
+  are bounded.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .curve import BSplineCurve
+from .errors import DegenerateGeometryError
+from .frenet import frenet
+
+__all__ = ["CHUNK", "Fit", "Search", "Target", "fit_lsq", "line_angles"]
+
+#: Parameters handed to one Frenet evaluation (bounded memory on long curves).
+CHUNK = 100_000
+#: A refinement "stops converging" when it keeps more than this share of the error.
+STALL = 0.8
+
+
+def line_angles(n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Angles (rad) between the lines of vectors ``n1``, ``n2`` ((m, 3) float, any length)."""
+    dots = np.abs(np.einsum("ij,ij->i", n1, n2))
+    return np.arctan2(np.linalg.norm(np.cross(n1, n2), axis=1), dots)
+
+
+def frames(curve: BSplineCurve, t: NDArray[np.float64]):
+    """``frenet(curve, t)`` in chunks of :data:`CHUNK`, as a list of frames."""
+    return [frenet(curve, t[i : i + CHUNK]) for i in range(0, t.size, CHUNK)]
+
+
+class Target:
+    """``alpha + lambda N`` and ``N`` of a curve, each parameter computed once."""
+
+    def __init__(self, curve: BSplineCurve, distance: float) -> None:
+        self.curve, self.distance = curve, distance
+        self.t = np.empty(0)
+        self.points = np.empty((0, 3))
+        self.normals = np.empty((0, 3))
+
+    def __call__(self, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Points and unit normals at the sorted parameters ``t`` ((m, 3) float each)."""
+        idx = np.searchsorted(self.t, t)
+        known = idx < self.t.size
+        known[known] = self.t[idx[known]] == t[known]
+        if not known.all():
+            self._add(np.unique(t[~known]))
+            idx = np.searchsorted(self.t, t)
+        return self.points[idx], self.normals[idx]
+
+    def _add(self, fresh: NDArray[np.float64]) -> None:
+        pts, nrm = [], []
+        for f in frames(self.curve, fresh):
+            bad = np.flatnonzero(~f.valid)
+            if bad.size:
+                raise DegenerateGeometryError(
+                    f"the principal normal is undefined at t = {float(f.t[bad[0]])!r} "
+                    "(the curvature vanishes there): split the curve there, for example "
+                    "with cadbertrand.normal_pieces"
+                )
+            pts.append(f.point + self.distance * f.normal)
+            nrm.append(f.normal)
+        order = np.argsort(np.r_[self.t, fresh], kind="stable")
+        self.t = np.r_[self.t, fresh][order]
+        self.points = np.concatenate([self.points, *pts])[order]
+        self.normals = np.concatenate([self.normals, *nrm])[order]
+
+
+def fit_lsq(
+    x: NDArray[np.float64], y: NDArray[np.float64], knots: NDArray[np.float64], p: int
+) -> NDArray[np.float64]:
+    """Least-squares B-spline coefficients ((n, dim) float) of degree ``p`` on ``knots``.
+
+    The same problem as scipy's ``make_lsq_spline`` (unit weights), solved through
+    the banded normal equations: ``G = A^T A`` has half-width ``p`` and is built
+    from the ``p + 1`` non-zero basis values of each sample. Linear in the number of
+    samples and coefficients. Every span must hold enough samples (Schoenberg-Whitney);
+    the Gauss nodes the mates use hold ``p + 2`` per span.
+    """
+    from scipy.interpolate import BSpline  # 0.5 s to import: only when fitting
+    from scipy.linalg import cho_solve_banded, cholesky_banded
+
+    m, n = x.size, knots.size - p - 1
+    dm = BSpline.design_matrix(x, knots, p)
+    vals = dm.data.reshape(m, p + 1)
+    first = dm.indices.reshape(m, p + 1)[:, 0]
+    # rows share their first column span by span (x is sorted): sum each group's
+    # (p + 1)-square Gram block and right-hand side, then add the blocks into the band
+    starts = np.flatnonzero(np.r_[True, first[1:] != first[:-1]])
+    col = first[starts]
+    gram = np.add.reduceat(vals[:, :, None] * vals[:, None, :], starts, axis=0)
+    local = np.add.reduceat(vals[:, :, None] * y[:, None, :], starts, axis=0)
+    band = np.zeros((p + 1, n))
+    rhs = np.zeros((n, y.shape[1]))
+    for a in range(p + 1):
+        rhs[col + a] += local[:, a]
+        for b in range(a, p + 1):
+            band[p - (b - a), col + b] += gram[:, a, b]
+    factor = cholesky_banded(band, lower=False, check_finite=False)
+    coefs = cho_solve_banded((factor, False), rhs, check_finite=False)
+    # one step of iterative refinement on the residual: the normal equations square
+    # the condition number (about 1e7 at degree 12), the step takes most of that back
+    resid = y - dm @ coefs
+    return coefs + cho_solve_banded((factor, False), dm.T @ resid, check_finite=False)
+
+
+@lru_cache(maxsize=32)
+def _gauss_nodes(count: int) -> NDArray[np.float64]:
+    return np.polynomial.legendre.leggauss(count)[0]
+
+
+def gauss_samples(knots: NDArray[np.float64], count: int) -> NDArray[np.float64]:
+    """The ends and ``count`` Gauss-Legendre nodes in every span of ``knots``."""
+    g = _gauss_nodes(count)
+    br = np.unique(knots)
+    mid, half = (br[1:] + br[:-1]) / 2, np.diff(br) / 2
+    return np.r_[br[0], (mid[:, None] + np.outer(half, g)).ravel(), br[-1]]
+
+
+def crowded_samples(
+    knots: NDArray[np.float64], breakpoints: NDArray[np.float64], per_span: int
+) -> NDArray[np.float64]:
+    """Check parameters for a fit on ``knots``: the breakpoints of ``knots`` and of the
+    curve (``breakpoints``), and inside every span between them points crowded toward
+    its ends (Chebyshev extrema ``(1 - cos(pi j / (c + 1))) / 2``, ``j = 1..c``), about
+    ``per_span`` per span of ``knots`` shared among the pieces the curve's breakpoints
+    cut it into (at least 2 per piece). Counts are even, so no point is the middle of
+    a span, where an odd number of Gauss nodes has one.
+    """
+    mb = np.unique(knots)
+    sub = np.union1d(mb, breakpoints)
+    h = np.diff(sub)
+    owner = np.clip(np.searchsorted(mb, sub[:-1], side="right") - 1, 0, mb.size - 2)
+    c = np.maximum(np.ceil(per_span * h / np.diff(mb)[owner]).astype(np.intp), 2)
+    c += c % 2
+    idx = np.repeat(np.arange(c.size), c)
+    j = np.arange(idx.size) - np.repeat(np.cumsum(c) - c, c) + 1
+    frac = (1.0 - np.cos(np.pi * j / (c[idx] + 1))) / 2.0
+    return np.unique(np.r_[sub, sub[idx] + h[idx] * frac])
+
+
+@dataclass
+class Fit:
+    """One candidate's outcome: the mate, where it was checked and what was measured."""
+
+    curve: BSplineCurve
+    deviation: float
+    angle: float
+    ok: bool
+    check_t: NDArray[np.float64] = field(repr=False)
+    #: the knots of the refinement before the last (where a lower degree may start)
+    coarser: NDArray[np.float64] = field(repr=False, default_factory=lambda: np.empty(0))
+
+
+@dataclass
+class Search:
+    """The candidate search for one mate (see the module docstring).
+
+    ``breakpoints`` are the curve's (its distinct knots in the domain), ``pole_budget``
+    the most control points a mate may have, ``max_fits`` the most fits in all,
+    ``per_span`` the check points per span of a candidate: twice the ``p + 2`` Gauss
+    nodes per span a candidate of the largest degree ``p`` is fitted at (a
+    least-squares error has about that many extrema per span).
+    """
+
+    target: Target
+    breakpoints: NDArray[np.float64]
+    tol: float
+    angle_tol: float | None
+    max_refinements: int
+    pole_budget: int
+    max_fits: int
+    per_span: int
+    fits: int = 0
+    over_budget: bool = False
+    stalled: int = 0
+
+    def check(
+        self, knots: NDArray[np.float64], p: int, coefs: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.bool_], float, float]:
+        """Check points, where they miss, the largest deviation and normal angle."""
+        from scipy.interpolate import BSpline
+
+        t = crowded_samples(knots, self.breakpoints, self.per_span)
+        points, normals = self.target(t)
+        spl = BSpline(knots, coefs, p)
+        err = np.linalg.norm(spl(t) - points, axis=1)
+        bad = ~(err <= self.tol)
+        angle = 0.0
+        if self.angle_tol is not None:
+            d1, d2 = spl(t, 1), spl(t, 2)
+            s11 = np.einsum("ij,ij->i", d1, d1)
+            perp = d2 - (np.einsum("ij,ij->i", d1, d2) / np.maximum(s11, 1e-300))[:, None] * d1
+            defined = np.linalg.norm(perp, axis=1) > 1e-10 * np.linalg.norm(d2, axis=1)
+            angles = np.where(defined, line_angles(perp, normals), np.pi / 2)
+            angle = float(angles.max())
+            bad |= ~(angles <= self.angle_tol)
+        return t, bad, float(err.max()), angle
+
+    def candidate(self, knots: NDArray[np.float64], p: int, budget: int) -> Fit | None:
+        """Fit on ``knots`` and halve every span where a check misses, until none does.
+
+        None once the fit would need more than ``budget`` control points, the fits
+        run out, or the error stops falling; a candidate that stops at
+        ``max_refinements`` is returned with ``ok = False``.
+        """
+        previous, slow = np.inf, 0
+        coarser = knots
+        for _ in range(self.max_refinements + 1):
+            n = knots.size - p - 1
+            if n > min(budget, self.pole_budget):
+                self.over_budget |= n > self.pole_budget
+                return None
+            if self.fits >= self.max_fits:
+                return None
+            self.fits += 1
+            fit_t = gauss_samples(knots, p + 2)
+            coefs = fit_lsq(fit_t, self.target(fit_t)[0], knots, p)
+            t, bad, dev, angle = self.check(knots, p, coefs)
+            mate = BSplineCurve(p, knots, coefs)
+            if not bad.any():
+                return Fit(mate, dev, angle, True, t, coarser)
+            score = max(dev / self.tol, angle / self.angle_tol if self.angle_tol else 0.0)
+            slow = slow + 1 if score > STALL * previous else 0
+            if slow >= 2 or score > max(2.0 * previous, 2.0):  # slow, or worse than before
+                self.stalled += 1
+                return None
+            previous = min(previous, score)
+            br = np.unique(knots)
+            hot = np.unique(np.clip(np.searchsorted(br, t[bad], side="right") - 1, 0, br.size - 2))
+            coarser = knots
+            knots = np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2])
+        return Fit(mate, dev, angle, False, t, coarser)
