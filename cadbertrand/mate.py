@@ -46,8 +46,6 @@ POLE_FLOOR = 256
 POLES_PER_POLE = 32
 #: About the most parameters in the report's (and the classification's) sampling.
 REPORT_SAMPLES = 400_000
-import os
-SEED = os.environ.get("SEED", "1") == "1"
 
 
 class CurveKind(enum.Enum):
@@ -543,7 +541,7 @@ def _search(
         reached = np.empty(0)  # breakpoints a higher degree of this family added
         for p in degrees:
             base = family(p)
-            extra = np.setdiff1d(reached, base) if SEED else np.empty(0)
+            extra = np.setdiff1d(reached, base)
             knots = np.sort(np.r_[base, extra])
             limit = int(best[0][0]) if best is not None and np.isfinite(best[0][0]) else budget
             fit = search.candidate(knots, p, limit)

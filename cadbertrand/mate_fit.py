@@ -15,11 +15,11 @@ spans (refined where a check misses), the fewest control points winning:
   parameter and kept (:class:`Target`), and position and normal are checked on the
   same points;
 * high degrees run first, and a lower degree starts from the knots the higher
-  one had one refinement before it succeeded; a candidate stops when it needs more control points than the best
-  so far, or when its error stops falling (a refinement that does not at least
-  take a fifth off the best error so far, twice running, or one that doubles
-  it while above twice the tolerance), and the number of fits and of control points
-  are bounded.
+  one had one refinement before it succeeded; a candidate stops when it needs more
+  control points than the best so far, or when its error stops falling (a
+  refinement that does not take a fifth off the best error so far, twice running,
+  or one that doubles it while above twice the tolerance), and the number of fits
+  and of control points are bounded.
 """
 
 from __future__ import annotations
