@@ -467,9 +467,11 @@ def bertrand_mate(
     return MateResult(mate, report)
 
 
-#: A relative jump of a curve's first three derivatives at a knot beyond which the
-#: offset has a kink there (its second derivative jumps visibly).
+#: A relative jump of a curve's first or second derivative at a knot beyond which
+#: the offset has a kink there.
 KINK_RTOL = 1e-3
+#: How far over ``tol`` a kink estimate must be to rule out simple knots.
+KINK_FACTOR = 100.0
 
 
 def _reversed(curve: BSplineCurve) -> BSplineCurve:
@@ -484,20 +486,33 @@ def _reversed(curve: BSplineCurve) -> BSplineCurve:
     )
 
 
-def _kinked(curve: BSplineCurve, knots: NDArray[np.float64]) -> bool:
-    """Whether a derivative of order 1..3 jumps by more than :data:`KINK_RTOL` of its
-    size at one of the interior ``knots``: there ``alpha + lambda N`` (``N`` holds
-    the second derivative, the offset's own derivative the third) is not smooth."""
+def _kinked(curve: BSplineCurve, distance: float, tol: float) -> bool:
+    """Whether ``alpha + lambda N`` has a kink at an interior knot that a fit with
+    simple knots could not follow within ``tol`` at the curve's own span lengths.
+
+    A jump of the first or second derivative (more than :data:`KINK_RTOL` of its
+    size) is a kink; a jump ``dC3`` of the third turns ``N'`` by about
+    ``|dC3| / |C''|``, so the offset's slope jumps by ``|lambda|`` times that, and a
+    polynomial across the knot misses it by about a quarter of the jump times the
+    span: a kink if that exceeds :data:`KINK_FACTOR` times ``tol`` (a rough estimate,
+    kept on the safe side: it only decides which candidates are tried).
+    """
+    a, b = curve.domain
+    k = curve.knots
+    br = np.unique(k[(k >= a) & (k <= b)])
+    knots = br[1:-1]
     if not knots.size:
         return False
-    a, b = curve.domain
     right = derivatives(curve, knots, 3)
     left = derivatives(_reversed(curve), np.clip((a + b) - knots, a, b), 3)
-    for j in (1, 2, 3):
-        jump = np.linalg.norm(right[j] - (-1) ** j * left[j], axis=1)
-        if np.any(jump > KINK_RTOL * np.linalg.norm(right[j], axis=1)):
-            return True
-    return False
+    jumps = [np.linalg.norm(right[j] - (-1) ** j * left[j], axis=1) for j in (1, 2, 3)]
+    sizes = [np.linalg.norm(right[j], axis=1) for j in (1, 2)]
+    if np.any(jumps[0] > KINK_RTOL * sizes[0]) or np.any(jumps[1] > KINK_RTOL * sizes[1]):
+        return True
+    span = np.minimum(np.diff(br)[:-1], np.diff(br)[1:])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        miss = abs(distance) * jumps[2] / sizes[1] * span / 4.0
+    return bool(np.any(np.nan_to_num(miss, nan=np.inf) > KINK_FACTOR * tol))
 
 
 def _search(
@@ -532,10 +547,8 @@ def _search(
     ]
     if breakpoints.size == 2:
         families = families[:1]  # one span: both families are the same
-    elif _kinked(curve, breakpoints[1:-1]):
-        families = families[1:]  # simple knots cannot follow a kink of the offset
-    elif breakpoints.size > 17:  # many spans: the breakpoints' candidates prune better
-        families.reverse()
+    elif _kinked(curve, target.distance, tol):
+        families = families[1:]  # simple knots cannot follow the offset's kinks
     best: tuple[tuple[float, float], Fit] | None = None
     for family in families:
         reached = np.empty(0)  # breakpoints a higher degree of this family added

@@ -16,10 +16,10 @@ spans (refined where a check misses), the fewest control points winning:
   same points;
 * high degrees run first, and a lower degree starts from the knots the higher
   one had one refinement before it succeeded; a candidate stops when it needs more
-  control points than the best so far, or when its error stops falling (a
-  refinement that does not take a fifth off the best error so far, twice running,
-  or one that doubles it while above twice the tolerance), and the number of fits
-  and of control points are bounded.
+  control points than the best so far, or when its error stops falling once the
+  refinement is local (some spans pass: a refinement that does not take a fifth
+  off the best error so far, twice running, or one that doubles it while above
+  twice the tolerance), and the number of fits and of control points are bounded.
 """
 
 from __future__ import annotations
@@ -54,7 +54,8 @@ def frames(curve: BSplineCurve, t: NDArray[np.float64]):
 
 
 class Target:
-    """``alpha + lambda N`` and ``N`` of a curve, each parameter computed once."""
+    """``alpha + lambda N`` and ``N`` of a curve; check parameters computed once and
+    kept (fitting parameters, which no other fit shares, are not kept)."""
 
     def __init__(self, curve: BSplineCurve, distance: float) -> None:
         self.curve, self.distance = curve, distance
@@ -62,8 +63,13 @@ class Target:
         self.points = np.empty((0, 3))
         self.normals = np.empty((0, 3))
 
-    def __call__(self, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Points and unit normals at the sorted parameters ``t`` ((m, 3) float each)."""
+    def __call__(
+        self, t: NDArray[np.float64], keep: bool = True
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Points and unit normals at the sorted parameters ``t`` ((m, 3) float each);
+        with ``keep`` the values are kept for the next call."""
+        if not keep:
+            return self._compute(t)
         idx = np.searchsorted(self.t, t)
         known = idx < self.t.size
         known[known] = self.t[idx[known]] == t[known]
@@ -72,9 +78,9 @@ class Target:
             idx = np.searchsorted(self.t, t)
         return self.points[idx], self.normals[idx]
 
-    def _add(self, fresh: NDArray[np.float64]) -> None:
+    def _compute(self, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         pts, nrm = [], []
-        for f in frames(self.curve, fresh):
+        for f in frames(self.curve, t):
             bad = np.flatnonzero(~f.valid)
             if bad.size:
                 raise DegenerateGeometryError(
@@ -84,10 +90,15 @@ class Target:
                 )
             pts.append(f.point + self.distance * f.normal)
             nrm.append(f.normal)
-        order = np.argsort(np.r_[self.t, fresh], kind="stable")
-        self.t = np.r_[self.t, fresh][order]
-        self.points = np.concatenate([self.points, *pts])[order]
-        self.normals = np.concatenate([self.normals, *nrm])[order]
+        return np.concatenate(pts), np.concatenate(nrm)
+
+    def _add(self, fresh: NDArray[np.float64]) -> None:
+        """Keep the values at the sorted new parameters ``fresh``."""
+        points, normals = self._compute(fresh)
+        at = np.searchsorted(self.t, fresh)
+        self.t = np.insert(self.t, at, fresh)
+        self.points = np.insert(self.points, at, points, axis=0)
+        self.normals = np.insert(self.normals, at, normals, axis=0)
 
 
 def fit_lsq(
@@ -148,15 +159,14 @@ def crowded_samples(
     curve (``breakpoints``), and inside every span between them points crowded toward
     its ends (Chebyshev extrema ``(1 - cos(pi j / (c + 1))) / 2``, ``j = 1..c``), about
     ``per_span`` per span of ``knots`` shared among the pieces the curve's breakpoints
-    cut it into (at least 2 per piece). Counts are even, so no point is the middle of
-    a span, where an odd number of Gauss nodes has one.
+    cut it into (at least one per piece). ``per_span`` is even, so no point is the
+    middle of a whole span, where an odd number of Gauss nodes has one.
     """
     mb = np.unique(knots)
     sub = np.union1d(mb, breakpoints)
     h = np.diff(sub)
     owner = np.clip(np.searchsorted(mb, sub[:-1], side="right") - 1, 0, mb.size - 2)
-    c = np.maximum(np.ceil(per_span * h / np.diff(mb)[owner]).astype(np.intp), 2)
-    c += c % 2
+    c = np.maximum(np.ceil(per_span * h / np.diff(mb)[owner]).astype(np.intp), 1)
     idx = np.repeat(np.arange(c.size), c)
     j = np.arange(idx.size) - np.repeat(np.cumsum(c) - c, c) + 1
     frac = (1.0 - np.cos(np.pi * j / (c[idx] + 1))) / 2.0
@@ -239,19 +249,22 @@ class Search:
                 return None
             self.fits += 1
             fit_t = gauss_samples(knots, p + 2)
-            coefs = fit_lsq(fit_t, self.target(fit_t)[0], knots, p)
+            coefs = fit_lsq(fit_t, self.target(fit_t, keep=False)[0], knots, p)
             t, bad, dev, angle = self.check(knots, p, coefs)
             mate = BSplineCurve(p, knots, coefs)
             if not bad.any():
                 return Fit(mate, dev, angle, True, t, coarser)
-            score = max(dev / self.tol, angle / self.angle_tol if self.angle_tol else 0.0)
-            slow = slow + 1 if score > STALL * previous else 0
-            if slow >= 2 or score > max(2.0 * previous, 2.0):  # slow, or worse than before
-                self.stalled += 1
-                return None
-            previous = min(previous, score)
             br = np.unique(knots)
             hot = np.unique(np.clip(np.searchsorted(br, t[bad], side="right") - 1, 0, br.size - 2))
+            score = max(dev / self.tol, angle / self.angle_tol if self.angle_tol else 0.0)
+            # converging or not is judged where the refinement is local: while every
+            # span misses, the fit has not yet reached the curve's scale
+            local = hot.size < br.size - 1
+            slow = slow + 1 if local and score > STALL * previous else 0
+            if slow >= 2 or (local and score > max(2.0 * previous, 2.0)):
+                self.stalled += 1
+                return None
+            previous = min(previous, score) if local else np.inf
             coarser = knots
             knots = np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2])
         return Fit(mate, dev, angle, False, t, coarser)
