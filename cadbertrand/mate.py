@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bounds import curvature_reaches
-from .bspline import derivatives
+from .bspline import derivatives, find_spans
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -108,6 +108,7 @@ def classify(curve: BSplineCurve, rtol: float = SHAPE_RTOL, samples: int = 64) -
     parts = frames(curve, t)
     return _classify(
         curve,
+        t,
         np.concatenate([f.curvature for f in parts]),
         np.concatenate([f.torsion for f in parts]),
         np.concatenate([f.valid for f in parts]),
@@ -115,8 +116,67 @@ def classify(curve: BSplineCurve, rtol: float = SHAPE_RTOL, samples: int = 64) -
     )
 
 
+def _rounding_noise(
+    curve: BSplineCurve, t: NDArray[np.float64], tau: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """What rounding can put into the relative curvature and torsion at ``t``.
+
+    The ``k``-th derivative is formed from differences of control points scaled by
+    up to ``(2 d / h)^k`` on a span of length ``h``, so it carries an absolute error of
+    about ``u A (2 d / h)^k``, with ``A`` the largest control point of the span (in
+    absolute coordinates, as the differences are taken) and ``u`` the unit roundoff.
+    Curvature reads ``C''`` across ``C'`` (relative error ``u A (2 d / h)^2 / |C''_perp|``),
+    torsion ``C'''`` along the binormal (``u A (2 d / h)^3 |C'| / |C' x C''|``). On the
+    long spans of a design curve these are far below 1e-6; on the short spans of a
+    finely split curve of high degree they are not, and the classification must not
+    read that noise as shape.
+    """
+    d = curve.degree
+    r = find_spans(curve, t)
+    h = curve.knots[r + 1] - curve.knots[r]
+    size = np.linalg.norm(curve.control_points, axis=1)
+    if curve.weights is not None:
+        size = size * float(curve.weights.max() / curve.weights.min())
+    span_size = np.lib.stride_tricks.sliding_window_view(size, d + 1).max(axis=1)[r - d]
+    der = derivatives(curve, t, 2)
+    speed = np.linalg.norm(der[1], axis=1)
+    cross = np.linalg.norm(np.cross(der[1], der[2]), axis=1)
+    u = np.finfo(float).eps / 2
+    g = 2.0 * d / h
+    with np.errstate(divide="ignore", invalid="ignore"):
+        noise_k = u * span_size * (g**2 * speed / cross + 3.0 * g / speed)
+        noise_t = u * span_size * g**3 * speed / cross / np.abs(tau) + 2.0 * noise_k
+    return np.nan_to_num(noise_k, nan=np.inf), np.nan_to_num(noise_t, nan=np.inf)
+
+
+def _constant(
+    curve: BSplineCurve,
+    t: NDArray[np.float64],
+    kappa: NDArray[np.float64],
+    tau: NDArray[np.float64],
+    rtol: float,
+) -> bool:
+    """Whether curvature and torsion are constant to ``rtol`` (relative to their
+    medians), allowing at each sample what rounding can put there
+    (:func:`_rounding_noise`, computed only where ``rtol`` alone is exceeded), so
+    that the answer does not depend on how finely the same curve is split."""
+    km, tm = float(np.median(kappa)), float(np.median(tau))
+    if km <= 0 or tm == 0:
+        return False
+    dev_k = np.abs(kappa - km) / km
+    dev_t = np.abs(tau - tm) / abs(tm)
+    out = np.flatnonzero((dev_k > rtol) | (dev_t > rtol))
+    if not out.size:
+        return True
+    if out.size > t.size // 2:  # most samples disagree: no helix, whatever the noise
+        return False
+    noise_k, noise_t = _rounding_noise(curve, t[out], tau[out])
+    return bool(np.all(dev_k[out] <= rtol + noise_k) and np.all(dev_t[out] <= rtol + noise_t))
+
+
 def _classify(
     curve: BSplineCurve,
+    t: NDArray[np.float64],
     kappa: NDArray[np.float64],
     tau: NDArray[np.float64],
     valid: NDArray[np.bool_],
@@ -133,7 +193,7 @@ def _classify(
         return Classification(CurveKind.NOT_BERTRAND, None, None, float("inf"))
     spread_k = float(np.ptp(kappa) / np.mean(kappa))
     spread_t = float(np.ptp(tau) / max(np.mean(np.abs(tau)), np.finfo(float).tiny))
-    if spread_k <= rtol and spread_t <= rtol:
+    if _constant(curve, t, kappa, tau, rtol):
         # every (a, b) with a kappa + b tau = 1 fits: no single pair to report
         return Classification(CurveKind.CIRCULAR_HELIX, None, None, max(spread_k, spread_t))
     design = np.c_[kappa, tau]
@@ -299,8 +359,8 @@ def _require_regular_mate(
     planar curve (``tau = 0``) that is wherever ``lambda kappa`` reaches 1, decided
     with the guaranteed per-span curvature bound (a circle at its own radius
     collapses to its centre, refused at once). Elsewhere the speed ratio
-    ``sigma = |(1 - lambda kappa, lambda tau)|`` is followed between the check
-    samples (linearly) and refused where it comes within ``1e-6`` of zero.
+    ``sigma = |(1 - lambda kappa, lambda tau)|`` is minimized around each sampled
+    local minimum below 1/4 and refused where it comes within ``1e-6`` of zero.
     """
     if distance == 0.0:
         return
@@ -318,19 +378,45 @@ def _require_regular_mate(
             "(a cusp, or a collapse to the centre) and no normal; a mate needs a distance "
             "below the smallest radius of curvature"
         )
-    u, v = 1.0 - distance * kappa, distance * tau
-    du, dv = np.diff(u), np.diff(v)
-    # the point of each segment (u_i, v_i) -> (u_i+1, v_i+1) nearest the origin
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.clip(-(u[:-1] * du + v[:-1] * dv) / (du * du + dv * dv), 0.0, 1.0)
-    s = np.nan_to_num(s)
-    sigma = np.hypot(u[:-1] + s * du, v[:-1] + s * dv)
-    low = np.flatnonzero(sigma <= 1e-6)
+    def sigma(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        f = frenet(curve, x)
+        return np.hypot(1.0 - distance * f.curvature, distance * f.torsion)
+
+    s = np.hypot(1.0 - distance * kappa, distance * tau)
+    # near-zeros of the speed ratio: the (at most 1,000 lowest) local minima of the
+    # samples below 1/4, refined by golden-section search between their neighbours
+    # (a zero where 1 - lambda kappa touches 0 as tau crosses it hides between samples)
+    i = np.flatnonzero((s[1:-1] <= s[:-2]) & (s[1:-1] <= s[2:]) & (s[1:-1] < 0.25)) + 1
+    if s[0] < 0.25:
+        i = np.r_[0, i]
+    if s[-1] < 0.25:
+        i = np.r_[i, s.size - 1]
+    i = i[np.argsort(s[i], kind="stable")[:1000]]
+    best_t, best = t[i], s[i]
+    if i.size:
+        lo, hi = t[np.maximum(i - 1, 0)], t[np.minimum(i + 1, t.size - 1)]
+        g = (np.sqrt(5.0) - 1.0) / 2.0
+        x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+        f1, f2 = sigma(x1), sigma(x2)
+        for _ in range(60):
+            left = f1 <= f2
+            hi = np.where(left, x2, hi)
+            lo = np.where(left, lo, x1)
+            x2n = np.where(left, x1, lo + g * (hi - lo))
+            x1n = np.where(left, hi - g * (hi - lo), x2)
+            fx = sigma(np.where(left, x1n, x2n))
+            f1, f2 = np.where(left, fx, f2), np.where(left, f1, fx)
+            x1, x2 = x1n, x2n
+        x = np.where(f1 <= f2, x1, x2)
+        fx = np.minimum(f1, f2)
+        better = fx < best
+        best_t, best = np.where(better, x, best_t), np.where(better, fx, best)
+    low = np.flatnonzero(best <= 1e-6)
     if low.size:
-        i = int(low[np.argmin(sigma[low])])
+        j = int(low[np.argmin(best[low])])
         raise DegenerateGeometryError(
             f"the mate alpha + {distance:g} N has (nearly) zero speed near "
-            f"t = {float(t[i] + s[i] * (t[i + 1] - t[i])):.9g}: there lambda kappa = 1 and "
+            f"t = {float(best_t[j]):.9g}: there lambda kappa = 1 and "
             "the torsion vanishes, so |(1 - lambda kappa) T + lambda tau B| = 0 (a cusp)"
         )
 
@@ -415,7 +501,7 @@ def bertrand_mate(
     normals = np.concatenate([f.normal for f in parts])
     _require_normal_from(check_t, valid, normals)
     _require_continuous_normal(curve, distance, tol, angle_tol)
-    cls = _classify(curve, kappa, tau, valid, SHAPE_RTOL)
+    cls = _classify(curve, check_t, kappa, tau, valid, SHAPE_RTOL)
     _require_regular_mate(curve, cls.kind, distance, check_t, kappa, tau)
     notes: list[str] = []
     if cls.kind in (CurveKind.PLANAR, CurveKind.CIRCULAR_HELIX):

@@ -17,6 +17,7 @@ import pytest
 
 from cadbertrand import (
     BSplineCurve,
+    DegenerateGeometryError,
     bertrand_mate,
     check_pair,
     frenet,
@@ -121,3 +122,61 @@ def test_tube_refuses_a_radius_past_a_peak_between_samples():
 
     with pytest.raises(CurveError, match="radius of curvature"):
         tube(PEAKED, 0.05)  # 1 / 0.05 = 20 < 76.5, though above every old sample
+
+
+def test_an_offset_past_the_radius_of_curvature_is_refused_naming_where():
+    # the ellipse's smallest radius of curvature is b^2 / a = 10/3, at the ends of
+    # its major axis (t = 0 and pi): at distance 5 the offset has cusps there
+    ellipse = _closed("ellipse")
+    with pytest.raises(DegenerateGeometryError, match=r"radius of curvature \(3\.3333"):
+        bertrand_mate(ellipse, 5.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        _, report = bertrand_mate(ellipse, 3.0)  # below 10/3: a true mate
+    assert report.is_bertrand_pair
+    _, report = bertrand_mate(ellipse, -5.0)  # away from the centres: always regular
+    assert report.is_bertrand_pair
+
+
+def test_a_collapsing_mate_is_refused_at_once():
+    import time
+
+    circle = _closed("circle")
+    start = time.perf_counter()
+    for distance in (30.0, 58.0):  # onto the centre, and past it
+        with pytest.raises(DegenerateGeometryError, match="radius of curvature"):
+            bertrand_mate(circle, distance)
+    # no fitting was tried: the refusal is a bound check (generous for a shared machine)
+    assert time.perf_counter() - start < 10.0
+
+
+def test_a_twisted_cusp_is_refused():
+    # (t, t^2 / 2, t^4 / 24) on [-1, 1]: kappa(0) = 1 and tau = 0 at t = 0 (det(C', C'',
+    # C''') = t), so alpha + 1 N has zero speed there
+    from math import comb
+
+    power = np.array([[0, 0, 0], [1, 0, 0], [0, 0.5, 0], [0, 0, 0], [0, 0, 1 / 24]])
+    # the degree-4 Bezier form on [-1, 1]: substitute t = 2 s - 1 and convert
+    s = np.linspace(0, 1, 5)
+    pts = np.array([[(2 * x - 1) ** k for k in range(5)] for x in s]) @ power
+    basis = np.array([[comb(4, j) * x**j * (1 - x) ** (4 - j) for j in range(5)] for x in s])
+    curve = BSplineCurve(4, [-1] * 5 + [1] * 5, np.linalg.solve(basis, pts))
+    f = frenet(curve, 0.0)
+    assert abs(f.curvature - 1.0) < 1e-12 and abs(f.torsion) < 1e-12
+    with pytest.raises(DegenerateGeometryError, match=r"zero speed near t = ") as err:
+        bertrand_mate(curve, 1.0)
+    where = float(str(err.value).split("near t = ")[1].split(":")[0])
+    assert abs(where) < 1e-6  # found between the samples +-0.025
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # not a Bertrand curve: an offset
+        _, report = bertrand_mate(curve, 0.5, 1e-6)
+    assert report.max_deviation <= 1e-6
+
+
+def test_the_fitting_work_is_bounded(monkeypatch):
+    import cadbertrand.mate as mate_module
+    from cadbertrand import ParameterError, load_curve
+
+    monkeypatch.setattr(mate_module, "MAX_FITS", 2)
+    with pytest.raises(ParameterError, match="in 2 fits with at most"):
+        bertrand_mate(load_curve("example:paper-3.10"), 0.01, 1e-9)
