@@ -16,8 +16,8 @@ picked: ``benchmarks/mate.py cases length scale``.
   2,000 spans, its mate at distance 0.5 within 1e-6: the time should grow linearly;
   the ratio to the 200-span time is printed.
 * ``scale``: a cubic interpolating a 100-turn helix with 200,000 control points, its
-  mate at distance 1 within 0.1: time and peak memory (``tracemalloc``, numpy's
-  allocations included).
+  mate at distance 1 within 0.1: time, and peak memory (``tracemalloc``, numpy's
+  allocations included) in a second run.
 """
 
 from __future__ import annotations
@@ -148,8 +148,9 @@ def length() -> None:
 
 def scale() -> None:
     curve = helix_cubic(200_000, 100.0, radius=10.0)
-    tracemalloc.start()
     dt, (mate, report) = timed(bertrand_mate, curve, 1.0, 0.1)
+    tracemalloc.start()  # a second run for the memory: tracing slows numpy down
+    bertrand_mate(curve, 1.0, 0.1)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     dev = exact_mate_deviation(curve, mate, 1.0, 400_001)

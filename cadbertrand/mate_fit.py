@@ -167,10 +167,11 @@ def crowded_samples(
     h = np.diff(sub)
     owner = np.clip(np.searchsorted(mb, sub[:-1], side="right") - 1, 0, mb.size - 2)
     c = np.maximum(np.ceil(per_span * h / np.diff(mb)[owner]).astype(np.intp), 1)
-    idx = np.repeat(np.arange(c.size), c)
-    j = np.arange(idx.size) - np.repeat(np.cumsum(c) - c, c) + 1
+    # each span's breakpoint followed by its inner points: sorted as built
+    idx = np.repeat(np.arange(c.size), c + 1)
+    j = np.arange(idx.size) - np.repeat(np.cumsum(c + 1) - (c + 1), c + 1)
     frac = (1.0 - np.cos(np.pi * j / (c[idx] + 1))) / 2.0
-    return np.unique(np.r_[sub, sub[idx] + h[idx] * frac])
+    return np.r_[sub[idx] + h[idx] * frac, sub[-1]]
 
 
 @dataclass
@@ -212,12 +213,26 @@ class Search:
     def check(
         self, knots: NDArray[np.float64], p: int, coefs: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.bool_], float, float]:
-        """Check points, where they miss, the largest deviation and normal angle."""
+        """Check points, where they miss, the largest deviation and normal angle.
+
+        On a curve of many more spans than the candidate, a first check on the
+        candidate's own spans alone decides while it still misses (the points at
+        every span of the curve are only needed to pass).
+        """
         from scipy.interpolate import BSpline
 
-        t = crowded_samples(knots, self.breakpoints, self.per_span)
-        points, normals = self.target(t)
         spl = BSpline(knots, coefs, p)
+        mb = np.unique(knots)
+        if self.breakpoints.size > 2 * mb.size:
+            coarse = self._check_at(spl, crowded_samples(knots, mb[[0, -1]], self.per_span))
+            if coarse[1].any():
+                return coarse
+        return self._check_at(spl, crowded_samples(knots, self.breakpoints, self.per_span))
+
+    def _check_at(
+        self, spl, t: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.bool_], float, float]:
+        points, normals = self.target(t)
         err = np.linalg.norm(spl(t) - points, axis=1)
         bad = ~(err <= self.tol)
         angle = 0.0
