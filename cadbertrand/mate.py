@@ -637,18 +637,26 @@ def _search(
         families = families[1:]  # simple knots cannot follow the offset's kinks
     best: tuple[tuple[float, float], Fit] | None = None
     for family in families:
-        reached = np.empty(0)  # breakpoints a higher degree of this family added
+        # breakpoints the last successful (higher) degree of this family added: where
+        # it ended, and one refinement before
+        reached: list[NDArray[np.float64]] = []
         for p in degrees:
             base = family(p)
-            extra = np.setdiff1d(reached, base)
-            knots = np.sort(np.r_[base, extra])
-            limit = int(best[0][0]) if best is not None and np.isfinite(best[0][0]) else budget
-            fit = search.candidate(knots, p, limit)
+            for extra in reached or [np.empty(0)]:
+                knots = np.sort(np.r_[base, np.setdiff1d(extra, base)])
+                limit = int(best[0][0]) if best is not None and np.isfinite(best[0][0]) else budget
+                fit = search.candidate(knots, p, limit)
+                if fit is not None and fit.ok:
+                    break  # from where the higher degree ended: the coarser start is moot
             if fit is None:
                 continue
             key = (float(fit.curve.n_control_points) if fit.ok else np.inf, fit.deviation)
             if fit.ok:
-                reached = np.setdiff1d(np.unique(fit.coarser), np.unique(base))
+                own = np.unique(base)
+                reached = [
+                    np.setdiff1d(np.unique(fit.curve.knots), own),
+                    np.setdiff1d(np.unique(fit.coarser), own),
+                ]
             if best is None or key < best[0]:
                 best = (key, fit)
     if best is None:

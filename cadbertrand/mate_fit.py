@@ -266,9 +266,9 @@ class Search:
             fit_t = gauss_samples(knots, p + 2)
             coefs = fit_lsq(fit_t, self.target(fit_t, keep=False)[0], knots, p)
             t, bad, dev, angle = self.check(knots, p, coefs)
-            mate = BSplineCurve(p, knots, coefs)
+            last = knots, coefs
             if not bad.any():
-                return Fit(mate, dev, angle, True, t, coarser)
+                return Fit(BSplineCurve(p, knots, coefs), dev, angle, True, t, coarser)
             br = np.unique(knots)
             hot = np.unique(np.clip(np.searchsorted(br, t[bad], side="right") - 1, 0, br.size - 2))
             score = max(dev / self.tol, angle / self.angle_tol if self.angle_tol else 0.0)
@@ -282,4 +282,4 @@ class Search:
             previous = min(previous, score) if local else np.inf
             coarser = knots
             knots = np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2])
-        return Fit(mate, dev, angle, False, t, coarser)
+        return Fit(BSplineCurve(p, *last), dev, angle, False, t, coarser)
