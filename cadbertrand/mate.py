@@ -601,6 +601,11 @@ def _kinked(curve: BSplineCurve, distance: float, tol: float) -> bool:
     return bool(np.any(np.nan_to_num(miss, nan=np.inf) > KINK_FACTOR * tol))
 
 
+#: A lower degree that misses by more than this (error over tolerance) where the
+#: higher degree ended is not tried again from one refinement before.
+RETRY_SCORE = 4.0
+
+
 def _search(
     curve: BSplineCurve,
     target: Target,
@@ -646,8 +651,8 @@ def _search(
                 knots = np.sort(np.r_[base, np.setdiff1d(extra, base)])
                 limit = int(best[0][0]) if best is not None and np.isfinite(best[0][0]) else budget
                 fit = search.candidate(knots, p, limit)
-                if fit is not None and fit.ok:
-                    break  # from where the higher degree ended: the coarser start is moot
+                if (fit is not None and fit.ok) or search.first_score > RETRY_SCORE:
+                    break  # passed, or missed too far for a coarser start to do better
             if fit is None:
                 continue
             key = (float(fit.curve.n_control_points) if fit.ok else np.inf, fit.deviation)

@@ -207,6 +207,8 @@ class Search:
     max_fits: int
     per_span: int
     fits: int = 0
+    #: the score (error over tolerance) of the last candidate's first fit
+    first_score: float = np.inf
     over_budget: bool = False
     stalled: int = 0
 
@@ -255,7 +257,8 @@ class Search:
         """
         previous, slow = np.inf, 0
         coarser = knots
-        for _ in range(self.max_refinements + 1):
+        self.first_score = np.inf
+        for step in range(self.max_refinements + 1):
             n = knots.size - p - 1
             if n > min(budget, self.pole_budget):
                 self.over_budget |= n > self.pole_budget
@@ -272,6 +275,8 @@ class Search:
             br = np.unique(knots)
             hot = np.unique(np.clip(np.searchsorted(br, t[bad], side="right") - 1, 0, br.size - 2))
             score = max(dev / self.tol, angle / self.angle_tol if self.angle_tol else 0.0)
+            if step == 0:
+                self.first_score = score
             # converging or not is judged where the refinement is local: while every
             # span misses, the fit has not yet reached the curve's scale
             local = hot.size < br.size - 1
