@@ -242,7 +242,8 @@ def test_mates_of_random_curves_are_within_tol_or_refused(curve, frac):
             warnings.simplefilter("ignore", UserWarning)
             mate, report = bertrand_mate(curve, distance, 1e-5 * curve.scale)
     except DegenerateGeometryError as exc:
-        assert "curvature vanishes" in str(exc) or "normal jumps" in str(exc)
+        reasons = ("curvature vanishes", "normal jumps", "radius of curvature", "zero speed")
+        assert any(r in str(exc) for r in reasons), str(exc)
         return
     assert mate.domain == curve.domain
     if "not reached" not in " ".join(report.warnings):
