@@ -4,9 +4,11 @@ A curve has a Bertrand mate along its whole length iff it is planar (every
 distance: the planar offset) or satisfies ``a kappa + b tau = 1`` with constants
 ``a != 0``, ``b`` (then the mate at distance ``a``); a circular helix (constant
 ``kappa``, ``tau``) has one at every distance. ``alpha + lambda N`` of a B-spline is
-not a B-spline in general, so the mate is fitted (scipy's least-squares B-spline,
-with knots refined where the error is too large) and its error is measured on an
-independent, denser sampling and reported.
+not a B-spline in general, so the mate is fitted (banded least-squares B-splines,
+knots refined where a check misses; the candidate search is in
+:mod:`cadbertrand.mate_fit`) and its error is measured on a sampling that holds no
+fitting point, and reported. A mate must be regular: its speed
+``|alpha'| |(1 - lambda kappa) T + lambda tau B|`` (Frenet) must not vanish.
 """
 
 from __future__ import annotations
@@ -33,7 +35,6 @@ __all__ = [
     "MateResult",
     "bertrand_mate",
     "classify",
-    "line_angles",
 ]
 
 #: Relative tolerance for "constant" curvature and torsion and for ``a kappa + b tau = 1``.
