@@ -156,15 +156,17 @@ def check_pair(
     keep = np.flatnonzero(fa.valid)
     if not keep.size:
         raise DegenerateGeometryError("the first curve has no principal normal anywhere")
-    # in blocks of samples: the bracketing holds (block, samples of b, 3) numbers
+    # in blocks of samples: the bracketing holds a few (block, samples of b, 3) arrays,
+    # kept to about 4e6 rows each
     sb = check_samples(b, 32)
     pb = evaluate(b, sb)
+    rows = max(1, min(256, 4_000_000 // sb.size))
     s = np.concatenate(
         [
             _meeting_parameters(
                 b, sb, pb, fa.point[blk], fa.tangent[blk], fa.binormal[blk], tol
             )
-            for blk in np.array_split(keep, max(1, keep.size // 256))
+            for blk in np.array_split(keep, max(1, keep.size // rows))
         ]
     )
     fb = frenet(b, s)
