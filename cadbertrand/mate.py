@@ -602,6 +602,9 @@ def _kinked(curve: BSplineCurve, distance: float, tol: float) -> bool:
     return bool(np.any(np.nan_to_num(miss, nan=np.inf) > KINK_FACTOR * tol))
 
 
+#: Curves of at most this many spans start their simple-knot candidates at their
+#: own breakpoints.
+SIMPLE_START = 16
 #: A lower degree that misses by more than this (error over tolerance) where the
 #: higher degree ended is not tried again from one refinement before.
 RETRY_SCORE = 4.0
@@ -623,6 +626,7 @@ def _search(
     breakpoints = np.unique(k[(k >= a) & (k <= b)])
     budget = POLE_FLOOR + POLES_PER_POLE * curve.n_control_points
     degrees = sorted({*range(3, 9), max(curve.degree, 3)}, reverse=True)
+    simple = breakpoints[1:-1] if breakpoints.size <= SIMPLE_START + 1 else np.empty(0)
     search = Search(
         target,
         breakpoints,
@@ -634,7 +638,9 @@ def _search(
         2 * (degrees[0] + 2),
     )
     families = [
-        lambda p: np.r_[np.full(p + 1, a), np.full(p + 1, b)],
+        # simple knots: at the curve's breakpoints when it has few spans (where every
+        # fit from one span would split anyway), else one span
+        lambda p: np.r_[np.full(p + 1, a), simple, np.full(p + 1, b)],
         lambda p: _mate_knots(curve, p),
     ]
     if breakpoints.size == 2:
