@@ -679,7 +679,7 @@ def _search(
             f"({POLE_FLOOR} + {POLES_PER_POLE} per control point of the curve): loosen tol, "
             "or split the curve where it bends sharply"
         )
-    return best[1]
+    return search.verify(best[1]) if best[1].ok else best[1]
 
 
 def _measure(

@@ -38,6 +38,8 @@ __all__ = ["CHUNK", "Fit", "Search", "Target", "fit_lsq", "line_angles"]
 
 #: Parameters handed to one Frenet evaluation (bounded memory on long curves).
 CHUNK = 100_000
+#: The winner is checked again at this many times the search's density.
+VERIFY = 8
 #: A refinement "stops converging" when it keeps more than this share of the error.
 STALL = 0.8
 
@@ -230,6 +232,34 @@ class Search:
             if coarse[1].any():
                 return coarse
         return self._check_at(spl, crowded_samples(knots, self.breakpoints, self.per_span))
+
+    def verify(self, fit: Fit, rounds: int = 3) -> Fit:
+        """Check the winner again at :data:`VERIFY` times the search's density, and
+        refine it (halving the spans that miss) until that passes too: a fit right at
+        the tolerance can exceed it between the search's check points.
+
+        The returned fit's ``check_t`` holds the dense points, so the report measures
+        there; if refining fails (budget, fits), the last fit is returned as it is,
+        and the report says what it measured.
+        """
+        from scipy.interpolate import BSpline
+
+        for _ in range(rounds):
+            curve = fit.curve
+            knots, p = curve.knots, curve.degree
+            t = crowded_samples(knots, self.breakpoints, VERIFY * self.per_span)
+            t, bad, dev, angle = self._check_at(BSpline(knots, curve.control_points, p), t)
+            if not bad.any():
+                return Fit(curve, max(dev, fit.deviation), max(angle, fit.angle), True, t)
+            br = np.unique(knots)
+            hot = np.unique(np.clip(np.searchsorted(br, t[bad], side="right") - 1, 0, br.size - 2))
+            finer = self.candidate(
+                np.sort(np.r_[knots, (br[hot] + br[hot + 1]) / 2]), p, self.pole_budget
+            )
+            if finer is None or not finer.ok:
+                return Fit(curve, max(dev, fit.deviation), max(angle, fit.angle), False, t)
+            fit = finer
+        return fit
 
     def _check_at(
         self, spl, t: NDArray[np.float64]
