@@ -15,11 +15,14 @@ spans (refined where a check misses), the fewest control points winning:
   parameter and kept (:class:`Target`), and position and normal are checked on the
   same points;
 * high degrees run first, and a lower degree starts from the knots the higher
-  one had one refinement before it succeeded; a candidate stops when it needs more
-  control points than the best so far, or when its error stops falling once the
-  refinement is local (some spans pass: a refinement that does not take a fifth
-  off the best error so far, twice running, or one that doubles it while above
-  twice the tolerance), and the number of fits and of control points are bounded.
+  one ended with (or, if it misses there by less than four times the tolerance,
+  one refinement before); a candidate stops when it needs more control points than
+  the best so far, or when its error stops falling once the refinement is local
+  (some spans pass: a refinement that does not take a fifth off the best error so
+  far, twice running, or one that doubles it while above twice the tolerance), and
+  the number of fits and of control points are bounded;
+* the winner is checked again at :data:`VERIFY` times the density and refined
+  until that passes too.
 """
 
 from __future__ import annotations
@@ -50,7 +53,7 @@ def line_angles(n1: NDArray[np.float64], n2: NDArray[np.float64]) -> NDArray[np.
     return np.arctan2(np.linalg.norm(np.cross(n1, n2), axis=1), dots)
 
 
-def frames(curve: BSplineCurve, t: NDArray[np.float64]):
+def frames(curve: BSplineCurve, t: NDArray[np.float64]) -> list:
     """``frenet(curve, t)`` in chunks of :data:`CHUNK`, as a list of frames."""
     return [frenet(curve, t[i : i + CHUNK]) for i in range(0, t.size, CHUNK)]
 
