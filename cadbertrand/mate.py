@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bounds import curvature_reaches
-from .bspline import derivatives, find_spans
+from .bspline import derivatives, evaluate, find_spans
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
@@ -529,7 +529,10 @@ def bertrand_mate(
 
     # the report: the project's evaluator on the curve's sampling and the fit's checks
     report_t = np.union1d(check_t, best.check_t)
-    err, angles, mate_valid = _measure(mate, target, report_t)
+    # normals everywhere for a true pair (they are part of the promise), else on the
+    # curve's own sampling (the angle only shows that they differ)
+    framed = np.ones(report_t.size, bool) if is_pair else np.isin(report_t, check_t)
+    err, angles, mate_valid = _measure(mate, target, report_t, framed)
     max_angle = float(angles.max()) if angles.size else float("nan")
     if err > tol:
         notes.append(f"tolerance {tol:g} not reached: max deviation {err:.3g}")
@@ -683,16 +686,18 @@ def _search(
 
 
 def _measure(
-    mate: BSplineCurve, target: Target, t: NDArray[np.float64]
+    mate: BSplineCurve, target: Target, t: NDArray[np.float64], frames_at: NDArray[np.bool_]
 ) -> tuple[float, NDArray[np.float64], bool]:
-    """Largest deviation, the normal-line angles where the mate has a normal, and
-    whether it has one everywhere, at ``t`` (the project's evaluator, in chunks)."""
-    err, angles, valid = 0.0, [], True
+    """Largest deviation at ``t``, and where ``frames_at`` the normal-line angles
+    where the mate has a normal and whether it has one everywhere (the project's
+    evaluator, in chunks)."""
+    err, angles, valid = 0.0, [np.empty(0)], True
     for i in range(0, t.size, CHUNK):
-        chunk = t[i : i + CHUNK]
+        chunk, framed = t[i : i + CHUNK], frames_at[i : i + CHUNK]
         points, normals = target(chunk)
-        f = frenet(mate, chunk)
-        err = max(err, float(np.linalg.norm(f.point - points, axis=1).max()))
-        angles.append(line_angles(normals[f.valid], f.normal[f.valid]))
-        valid &= bool(f.valid.all())
+        err = max(err, float(np.linalg.norm(evaluate(mate, chunk) - points, axis=1).max()))
+        if framed.any():
+            f = frenet(mate, chunk[framed])
+            angles.append(line_angles(normals[framed][f.valid], f.normal[f.valid]))
+            valid &= bool(f.valid.all())
     return err, np.concatenate(angles), valid

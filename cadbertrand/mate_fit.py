@@ -42,7 +42,7 @@ __all__ = ["CHUNK", "Fit", "Search", "Target", "fit_lsq", "line_angles"]
 #: Parameters handed to one Frenet evaluation (bounded memory on long curves).
 CHUNK = 100_000
 #: The winner is checked again at this many times the search's density.
-VERIFY = 8
+VERIFY = 4
 #: A refinement "stops converging" when it keeps more than this share of the error.
 STALL = 0.8
 
