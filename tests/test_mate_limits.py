@@ -180,3 +180,27 @@ def test_the_fitting_work_is_bounded(monkeypatch):
     monkeypatch.setattr(mate_module, "MAX_FITS", 2)
     with pytest.raises(ParameterError, match="in 2 fits with at most"):
         bertrand_mate(load_curve("example:paper-3.10"), 0.01, 1e-9)
+
+
+def test_the_command_line_refuses_a_collapsing_mate_at_once(tmp_path):
+    # once 78 s of fitting, then "yes" and 4,099 control points
+    import json
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    src = tmp_path / "circle.json"
+    src.write_text(json.dumps(_closed("circle").to_dict()))
+    out = tmp_path / "mate.json"
+    exe = str(Path(sys.executable).with_name("cadbertrand"))
+    start = time.perf_counter()
+    res = subprocess.run(
+        [exe, "mate", str(src), "--distance", "30", "-o", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert time.perf_counter() - start < 30  # the import of numpy and scipy included
+    assert res.returncode == 2 and not out.exists()
+    assert len(res.stderr.strip().splitlines()) == 1 and "radius of curvature" in res.stderr
