@@ -297,12 +297,6 @@ def test_a_closed_wire_gets_a_closed_mate():
         assert abs(d.Value() - 0.5) <= 1e-6
 
 
-@pytest.mark.xfail(
-    reason="check_pair misses the meeting point at a curve's end when the mate's end lies "
-    "a rounding outside the normal plane (pair_check._meeting_parameters), and takes a "
-    "crossing on another turn: here the mates fitted within tol / 3",
-    strict=False,
-)
 def test_check_pair_on_a_wire_and_its_mate():
     wire = split_helix_wire()
     mate, _ = cb.bertrand_mate(wire, 1.0, tol=1e-6)
