@@ -45,12 +45,13 @@ def occ_fit(curve: BSplineCurve, distance: float, tol: float):
     from OCP.GeomAbs import GeomAbs_C2
     from OCP.GeomAPI import GeomAPI_PointsToBSpline
     from OCP.gp import gp_Pnt
-    from OCP.TColgp import TColgp_Array1OfPnt
+
+    from cadbertrand.ocp_compat import array1_pnt
 
     t = np.linspace(*curve.domain, 400)
     f = frenet(curve, t)
     pts = f.point + distance * f.normal
-    arr = TColgp_Array1OfPnt(1, len(pts))
+    arr = array1_pnt()(1, len(pts))
     for i, p in enumerate(pts, start=1):
         arr.SetValue(i, gp_Pnt(*p))
     return GeomAPI_PointsToBSpline(arr, 3, 8, GeomAbs_C2, tol).Curve()

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from .bertrand import pair_at
 from .bspline import derivative_curve, derivatives, evaluate, insert_knot, split
+from .cad_pieces import curvature_comb, normal_pieces, torsion_comb
+from .combs import Comb
 from .curve import BSplineCurve
 from .errors import (
     CadBertrandError,
@@ -22,6 +24,7 @@ from .frenet import FrenetFrame, FrenetMethod, frenet
 from .mate import Classification, CurveKind, MateReport, MateResult, bertrand_mate, classify
 from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge, write_step
 from .pair_check import PairCheck, check_pair
+from .pieces import BreakKind, NormalBreak, normal_breaks
 from .plot import plot_curves
 from .shapes import bertrand_strip, tube, write_stl
 from .sources import EXAMPLES, load_curve, save_curve
@@ -31,8 +34,10 @@ __version__ = "0.1.0"
 __all__ = [
     "EXAMPLES",
     "BSplineCurve",
+    "BreakKind",
     "CadBertrandError",
     "Classification",
+    "Comb",
     "CurveError",
     "CurveKind",
     "DegenerateGeometryError",
@@ -41,12 +46,14 @@ __all__ = [
     "InputFileError",
     "MateReport",
     "MateResult",
+    "NormalBreak",
     "PairCheck",
     "ParameterError",
     "bertrand_mate",
     "bertrand_strip",
     "check_pair",
     "classify",
+    "curvature_comb",
     "derivative_curve",
     "derivatives",
     "evaluate",
@@ -54,6 +61,8 @@ __all__ = [
     "from_occ",
     "insert_knot",
     "load_curve",
+    "normal_breaks",
+    "normal_pieces",
     "pair_at",
     "plot_curves",
     "save_curve",
@@ -62,6 +71,7 @@ __all__ = [
     "to_cadquery",
     "to_occ",
     "to_occ_edge",
+    "torsion_comb",
     "tube",
     "write_step",
     "write_stl",

@@ -54,8 +54,11 @@ def to_occ(curve: BSplineCurve) -> Any:
     """The curve as an OCP ``Geom_BSplineCurve`` (poles, weights, knots bit-identical)."""
     from OCP.Geom import Geom_BSplineCurve
     from OCP.gp import gp_Pnt
-    from OCP.TColgp import TColgp_Array1OfPnt
-    from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
+
+    from .ocp_compat import array1_int, array1_pnt, array1_real
+
+    TColgp_Array1OfPnt, TColStd_Array1OfReal = array1_pnt(), array1_real()
+    TColStd_Array1OfInteger = array1_int()
 
     pts = curve.control_points
     poles = TColgp_Array1OfPnt(1, len(pts))
@@ -232,7 +235,6 @@ def read_step_names(path: str) -> list[str]:
     from OCP.STEPCAFControl import STEPCAFControl_Reader
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
-    from OCP.TDF import TDF_LabelSequence
     from OCP.TDocStd import TDocStd_Document
     from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
@@ -242,7 +244,9 @@ def read_step_names(path: str) -> list[str]:
     with quiet_kernel():
         reader.ReadFile(path)
         reader.Transfer(doc)
-    labels = TDF_LabelSequence()
+    from .ocp_compat import label_sequence
+
+    labels = label_sequence()()
     XCAFDoc_DocumentTool.ShapeTool_s(doc.Main()).GetFreeShapes(labels)
     names = []
     for i in range(1, labels.Length() + 1):
@@ -259,7 +263,6 @@ def read_step_edges(path: str) -> list[Any]:
     from OCP.TopAbs import TopAbs_EDGE
     from OCP.TopExp import TopExp
     from OCP.TopoDS import TopoDS
-    from OCP.TopTools import TopTools_IndexedMapOfShape
 
     reader = STEPControl_Reader()
     with quiet_kernel():
@@ -269,7 +272,9 @@ def read_step_edges(path: str) -> list[Any]:
     if status != IFSelect_RetDone:
         raise InputFileError(f"{path}: not a readable STEP file")
     shape = reader.OneShape()
-    found = TopTools_IndexedMapOfShape()
+    from .ocp_compat import indexed_map_of_shape
+
+    found = indexed_map_of_shape()()
     if not shape.IsNull():
         TopExp.MapShapes_s(shape, TopAbs_EDGE, found)
     return [TopoDS.Edge_s(found.FindKey(i)) for i in range(1, found.Extent() + 1)]

@@ -17,7 +17,18 @@ import cadbertrand
 
 HEAVY = ("OCP", "build123d", "cadquery", "trimesh", "matplotlib")
 PACKAGE = Path(cadbertrand.__file__).parent
-CORE = ["curve", "bspline", "frenet", "closed_form", "errors", "bertrand", "mate", "pair_check"]
+CORE = [
+    "curve",
+    "bspline",
+    "frenet",
+    "closed_form",
+    "errors",
+    "bertrand",
+    "mate",
+    "pair_check",
+    "pieces",
+    "combs",
+]
 # modules that may reach the kernel, and only through a lazy import
 ADAPTER_MODULES = {"occ"}
 

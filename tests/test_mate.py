@@ -146,7 +146,8 @@ def test_no_more_control_points_than_occt(name, tol):
     from OCP.GeomAbs import GeomAbs_C2
     from OCP.GeomAPI import GeomAPI_PointsToBSpline
     from OCP.gp import gp_Pnt
-    from OCP.TColgp import TColgp_Array1OfPnt
+
+    from cadbertrand.ocp_compat import array1_pnt
 
     curve, dist = {
         "helix": (load_curve("example:helix"), 1.0),
@@ -160,7 +161,7 @@ def test_no_more_control_points_than_occt(name, tol):
     t = np.linspace(*curve.domain, 400)
     f = frenet(curve, t)
     pts = f.point + dist * f.normal
-    arr = TColgp_Array1OfPnt(1, len(pts))
+    arr = array1_pnt()(1, len(pts))
     for i, p in enumerate(pts, start=1):
         arr.SetValue(i, gp_Pnt(*p))
     occ = GeomAPI_PointsToBSpline(arr, 3, 8, GeomAbs_C2, tol).Curve()

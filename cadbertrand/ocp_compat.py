@@ -1,0 +1,83 @@
+"""OCP 7.9 and OCP 8 side by side: the collection classes under either name.
+
+OCP 8 (build123d 0.13) moved OpenCascade's collection classes into
+``OCP.collections`` under template names (``Array1_gp_Pnt``); OCP 7.9 (build123d 0.12,
+CadQuery 2.8) has them in their packages (``OCP.TColgp.TColgp_Array1OfPnt``). Each
+function returns the class the installed OCP has. OCP is imported only when one of
+them is called.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = [
+    "array1_int",
+    "array1_pnt",
+    "array1_real",
+    "indexed_map_of_shape",
+    "label_sequence",
+]
+
+
+def _new() -> bool:
+    try:
+        import OCP.collections  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def array1_pnt() -> Any:
+    """``TColgp_Array1OfPnt`` (OCP 7.9) or ``Array1_gp_Pnt`` (OCP 8)."""
+    if _new():
+        from OCP.collections import Array1_gp_Pnt
+
+        return Array1_gp_Pnt
+    from OCP.TColgp import TColgp_Array1OfPnt
+
+    return TColgp_Array1OfPnt
+
+
+def array1_real() -> Any:
+    """``TColStd_Array1OfReal`` (OCP 7.9) or ``Array1_double`` (OCP 8)."""
+    if _new():
+        from OCP.collections import Array1_double
+
+        return Array1_double
+    from OCP.TColStd import TColStd_Array1OfReal
+
+    return TColStd_Array1OfReal
+
+
+def array1_int() -> Any:
+    """``TColStd_Array1OfInteger`` (OCP 7.9) or ``Array1_int`` (OCP 8)."""
+    if _new():
+        from OCP.collections import Array1_int
+
+        return Array1_int
+    from OCP.TColStd import TColStd_Array1OfInteger
+
+    return TColStd_Array1OfInteger
+
+
+def indexed_map_of_shape() -> Any:
+    """``TopTools_IndexedMapOfShape`` (OCP 7.9) or its OCP 8 template name."""
+    if _new():
+        from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher
+
+        return IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher
+    from OCP.TopTools import TopTools_IndexedMapOfShape
+
+    return TopTools_IndexedMapOfShape
+
+
+def label_sequence() -> Any:
+    """``TDF_LabelSequence`` (OCP 7.9) or ``Sequence_TDF_Label`` (OCP 8)."""
+    if _new():
+        from OCP.collections import Sequence_TDF_Label
+
+        return Sequence_TDF_Label
+    from OCP.TDF import TDF_LabelSequence
+
+    return TDF_LabelSequence
