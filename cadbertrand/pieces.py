@@ -165,19 +165,23 @@ def _cheb_nodes(lo: float, hi: float, n: int) -> NDArray[np.float64]:
     return (lo + hi) / 2 + (hi - lo) / 2 * x
 
 
-def _polish(piece: BSplineCurve, t0: float, lo: float, hi: float, size: float) -> float:
-    """The minimum of the curvature near ``t0`` (Brent, bounded): multiple roots."""
-    from scipy.optimize import minimize_scalar
+def _polish(piece: BSplineCurve, t0: float, lo: float, hi: float) -> float:
+    """The root of ``Q . Q'`` (a minimum of ``|Q|``) near ``t0``, by brentq on the
+    exact values in the smallest bracket around ``t0`` that changes sign."""
+    from scipy.optimize import brentq
 
-    h = 1e-3 * (hi - lo)
-    a, b = max(lo, t0 - h), min(hi, t0 + h)
-    res = minimize_scalar(
-        lambda x: float(_kappa(piece, np.array([x]), size)[0][0]),
-        bounds=(a, b),
-        method="bounded",
-        options={"xatol": 1e-15 * max(abs(t0), hi - lo, 1.0)},
-    )
-    return float(res.x) if res.fun <= _kappa(piece, np.array([t0]), size)[0][0] else t0
+    def g(x: float) -> float:
+        q, dq = _q_and_dq(piece, np.array([x]))
+        return float(q[0] @ dq[0])
+
+    for h in (hi - lo) * 10.0 ** np.arange(-12, -1):
+        a, b = max(lo, t0 - h), min(hi, t0 + h)
+        ga, gb = g(a), g(b)
+        if ga == 0 or gb == 0:
+            return a if ga == 0 else b
+        if ga < 0 < gb:
+            return float(brentq(g, a, b, xtol=1e-300, rtol=4 * np.finfo(float).eps))
+    return t0
 
 
 def _span_zeros(
@@ -206,7 +210,7 @@ def _span_zeros(
     for t0, k0 in zip(cands_a.tolist(), k_c.tolist(), strict=True):
         if k0 > 1e4 * tol:
             continue
-        t1 = _polish(piece, t0, lo, hi, size) if k0 > tol else t0
+        t1 = _polish(piece, t0, lo, hi) if k0 > tol else t0
         k1, reg = _kappa(piece, np.array([t1]), size)
         if k1[0] <= tol:
             found.append((t1, bool(reg[0])))
