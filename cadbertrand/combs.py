@@ -79,7 +79,9 @@ def arc_length_parameters(curve: BSplineCurve, count: int) -> NDArray[np.float64
     """``count`` parameters evenly spaced in arc length, both ends included ((count,) float).
 
     The arc length is integrated with 16-point Gauss-Legendre quadrature on 8
-    sub-intervals of each knot span and inverted by linear interpolation.
+    sub-intervals of each knot span, inverted by linear interpolation and polished
+    by three Newton steps (``u -= (s(u) - s) / |C'(u)|``, ``s(u)`` by quadrature from
+    the sub-interval's start).
     """
     if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 2:
         raise ParameterError(f"count must be an integer >= 2, got {count!r}")
@@ -88,14 +90,26 @@ def arc_length_parameters(curve: BSplineCurve, count: int) -> NDArray[np.float64
     br = np.unique(np.r_[a, k[(k > a) & (k < b)], b])
     fine = np.unique((br[:-1, None] + np.outer(np.diff(br), np.linspace(0, 1, 9))).ravel())
     g, w = np.polynomial.legendre.leggauss(16)
-    mid, half = (fine[1:] + fine[:-1]) / 2, np.diff(fine) / 2
-    t = (mid[:, None] + half[:, None] * g).ravel()
-    speed = np.linalg.norm(derivatives(curve, t, 1)[1], axis=1).reshape(-1, 16)
-    lengths = np.r_[0.0, np.cumsum(half * (speed @ w))]
+
+    def speed(t: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.linalg.norm(derivatives(curve, t.ravel(), 1)[1], axis=1).reshape(t.shape)
+
+    def integral(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
+        mid, half = (hi + lo) / 2, (hi - lo) / 2
+        return half * (speed(mid[:, None] + half[:, None] * g) @ w)
+
+    lengths = np.r_[0.0, np.cumsum(integral(fine[:-1], fine[1:]))]
     if not lengths[-1] > 0:
         return np.linspace(a, b, count)
     s = np.linspace(0.0, lengths[-1], count)
     u = np.interp(s, lengths, fine)
+    inner = slice(1, count - 1)
+    for _ in range(3):
+        i = np.clip(np.searchsorted(fine, u[inner], side="right") - 1, 0, fine.size - 2)
+        here = lengths[i] + integral(fine[i], u[inner])
+        v = speed(u[inner])
+        step = np.divide(here - s[inner], v, out=np.zeros_like(v), where=v > 0)
+        u[inner] = np.clip(u[inner] - step, a, b)
     u[0], u[-1] = a, b
     return u
 
