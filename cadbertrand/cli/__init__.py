@@ -1,6 +1,7 @@
 """The ``cadbertrand`` command line.
 
-Six subcommands: ``frame``, ``pair``, ``mate``, ``check``, ``export``, ``demo``.
+Seven subcommands: ``frame``, ``pair``, ``mate``, ``check``, ``export``, ``edges``,
+``demo``.
 Exit status: 0 success, 1 a negative answer (``check``), 2 bad input or usage (a
 one-line message on stderr, no traceback, no output file). JSON and
 ``example:paper-3.10`` inputs never import OCP or build123d.
@@ -14,6 +15,7 @@ from collections.abc import Sequence
 
 from ..errors import CadBertrandError
 from .common import Parser
+from .edges import add_edges_command
 from .export import add_export_command
 from .frame import add_frame_command
 from .pairs import add_pair_commands
@@ -63,6 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_demo)
     add_pair_commands(sub)
     add_export_command(sub)
+    add_edges_command(sub)
     return parser
 
 

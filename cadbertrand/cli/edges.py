@@ -1,0 +1,188 @@
+"""``cadbertrand edges``: which edge of a STEP file is which, and where a mate exists."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import CadBertrandError, InputFileError
+from ..sources import dumps_records
+from .common import Progress, emit
+
+__all__ = ["add_edges_command", "describe_edge"]
+
+_TYPES = {
+    "GeomAbs_Line": "line",
+    "GeomAbs_Circle": "circle",
+    "GeomAbs_Ellipse": "ellipse",
+    "GeomAbs_Hyperbola": "hyperbola",
+    "GeomAbs_Parabola": "parabola",
+    "GeomAbs_BezierCurve": "bezier",
+    "GeomAbs_BSplineCurve": "bspline",
+    "GeomAbs_OffsetCurve": "offset",
+    "GeomAbs_OtherCurve": "other",
+}
+
+
+def _min_radius(curve: Any) -> tuple[float | None, float | None]:
+    """Smallest radius of curvature and where: the largest curvature over 64 samples a
+    span, polished by bounded Brent in the samples' neighbourhood (on that span's own
+    polynomial, so a knot's one-sided values count)."""
+    from scipy.optimize import minimize_scalar
+
+    from ..frenet import frenet
+    from ..mate import check_samples
+    from ..pieces import sub_curve
+
+    t = check_samples(curve, 64)
+    k = np.nan_to_num(frenet(curve, t).curvature)
+    i = int(np.argmax(k))
+    if not k[i] > 0:
+        return None, None
+    lo, hi = t[max(i - 1, 0)], t[min(i + 1, t.size - 1)]
+    piece = sub_curve(curve, float(lo), float(hi))
+    mid = (lo + hi) / 2
+
+    def neg(x: float) -> float:
+        return -float(np.nan_to_num(frenet(piece, mid + x * (hi - lo) / 2).curvature))
+
+    res = minimize_scalar(neg, bounds=(-1.0, 1.0), method="bounded", options={"xatol": 1e-10})
+    best, at = (-res.fun, mid + res.x * (hi - lo) / 2) if -res.fun > k[i] else (k[i], t[i])
+    return 1.0 / best, float(at)
+
+
+def describe_edge(index: int, edge: Any) -> dict[str, Any]:
+    """One edge's record: geometry, length, orientation, curvature, breaks and mates."""
+    from OCP.BRep import BRep_Tool
+    from OCP.BRepAdaptor import BRepAdaptor_Curve
+    from OCP.GCPnts import GCPnts_AbscissaPoint
+    from OCP.TopAbs import TopAbs_REVERSED
+    from OCP.TopExp import TopExp
+
+    from ..mate import classify
+    from ..occ import from_occ
+    from ..pieces import normal_breaks, piece_intervals, sub_curve
+
+    rec: dict[str, Any] = {"index": index}
+    rec["orientation"] = "reversed" if edge.Orientation() == TopAbs_REVERSED else "forward"
+    if BRep_Tool.Degenerated_s(edge):
+        return {**rec, "type": "degenerated", "error": "the edge has no 3-D curve"}
+    adaptor = BRepAdaptor_Curve(edge)
+    rec["type"] = _TYPES.get(str(adaptor.GetType()).split(".")[-1], "other")
+    first, last = TopExp.FirstVertex_s(edge), TopExp.LastVertex_s(edge)
+    rec["closed"] = bool(not first.IsNull() and first.IsSame(last))
+    rec["length"] = GCPnts_AbscissaPoint.Length_s(adaptor, 1e-9)
+    try:
+        curve = from_occ(edge)
+    except CadBertrandError as exc:
+        return {**rec, "error": str(exc)}
+    rec["degree"] = curve.degree
+    rec["poles"] = curve.n_control_points
+    rec["rational"] = curve.is_rational
+    rec["domain"] = list(curve.domain)
+    radius, at = _min_radius(curve)
+    rec["min_radius"], rec["min_radius_at"] = radius, at
+    breaks = normal_breaks(curve)
+    rec["breaks"] = [b.to_dict() for b in breaks]
+    spans = piece_intervals(curve, breaks)
+    pieces = []
+    for lo, hi in spans:
+        kind = classify(sub_curve(curve, lo, hi)).kind.value
+        pieces.append({"start": lo, "end": hi, "kind": kind})
+    rec["pieces"] = pieces
+    if not spans:
+        rec["mate"] = "none"
+    elif not breaks:
+        rec["mate"] = "whole edge"
+    else:
+        rec["mate"] = f"{len(spans)} pieces"
+    return rec
+
+
+def _breaks_text(rec: dict[str, Any]) -> str:
+    if "error" in rec:
+        return rec["error"]
+    parts = []
+    for b in rec["breaks"]:
+        if b["kind"] == "straight":
+            whole = [b["start"], b["end"]] == rec["domain"]
+            parts.append("straight" if whole else f"straight t={b['start']:.6g}..{b['end']:.6g}")
+        elif b["kind"] == "normal jump":
+            parts.append(f"jump {b['angle']:.3g} rad at t={b['start']:.6g}")
+        else:
+            parts.append(f"{b['kind']} at t={b['start']:.6g}")
+    return "; ".join(parts) if parts else "continuous"
+
+
+def format_table(path: str, records: list[dict[str, Any]]) -> str:
+    """The records as a table, one line an edge."""
+    head = (
+        f"{'index':>5}  {'type':<9} {'deg':>3} {'poles':>5} {'length':>11}  {'orient.':<8} "
+        f"{'closed':<6} {'min radius':>11}  {'mate':<11} normal"
+    )
+    lines = [f"{path}: {len(records)} distinct edges; select one as {path}:INDEX", head]
+    for r in records:
+
+        def num(key: str, rec: dict[str, Any] = r) -> str:
+            v = rec.get(key)
+            return "-" if v is None else f"{v:.6g}"
+
+        lines.append(
+            f"{r['index']:>5}  {r['type']:<9} {r.get('degree', '-')!s:>3} "
+            f"{r.get('poles', '-')!s:>5} {num('length'):>11}  {r['orientation']:<8} "
+            f"{('yes' if r.get('closed') else 'no'):<6} {num('min_radius'):>11}  "
+            f"{r.get('mate', 'none'):<11} {_breaks_text(r)}"
+        )
+    return "\n".join(lines)
+
+
+def _cmd_edges(args: argparse.Namespace) -> int:
+    path = Path(args.part)
+    if path.suffix.lower() not in (".step", ".stp"):
+        raise InputFileError(f"{path}: give a .step or .stp file")
+    if not path.is_file():
+        raise InputFileError(f"{path}: no such file")
+    from ..occ import read_step_edges
+
+    edges = read_step_edges(str(path))
+    if not edges:
+        raise InputFileError(f"{path}: the STEP file holds no edges")
+    records = []
+    with Progress(len(edges), "edges") as progress:
+        for i, edge in enumerate(edges):
+            records.append(describe_edge(i, edge))
+            progress.step(f"edge {i}")
+    text = dumps_records(records) if args.json else format_table(args.part, records)
+    emit(text, args.output)
+    return 0
+
+
+EDGES_EXAMPLE = """\
+examples:
+  cadbertrand edges part.step
+  cadbertrand edges part.step --json -o edges.json
+  cadbertrand mate part.step:7 --distance 1 -o mate.json   # an edge the table names
+"""
+
+
+def add_edges_command(sub: argparse._SubParsersAction) -> None:
+    """Register ``edges``."""
+    p = sub.add_parser(
+        "edges",
+        help="list the edges of a STEP file",
+        description="Every distinct edge of a STEP file with its index (select it as "
+        "PART.step:INDEX), geometry type, degree and poles, length, orientation, whether it "
+        "is closed, its smallest radius of curvature, where its principal normal vanishes "
+        "or jumps (parameters t of the curve PART.step:INDEX loads), and whether a Bertrand "
+        "mate exists along it: along the whole edge, on pieces (cadbertrand.normal_pieces), "
+        "or nowhere (a straight edge).",
+        epilog=EDGES_EXAMPLE,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("part", metavar="PART.step", help="a STEP file")
+    p.add_argument("--json", action="store_true", help="JSON records, one an edge")
+    p.add_argument("-o", "--output", metavar="OUT", help="write to OUT instead of printing")
+    p.set_defaults(func=_cmd_edges)
