@@ -80,7 +80,8 @@ def oriented_edges(shape: Any) -> list[Any]:
     from OCP.BRepTools import BRepTools_WireExplorer
     from OCP.TopAbs import TopAbs_COMPOUND, TopAbs_EDGE, TopAbs_WIRE
     from OCP.TopExp import TopExp_Explorer
-    from OCP.TopoDS import TopoDS
+
+    from .ocp_compat import topods_edge, topods_wire
 
     kind = shape.ShapeType()
     if kind == TopAbs_COMPOUND:  # a build123d Curve: one edge or one wire inside
@@ -96,10 +97,10 @@ def oriented_edges(shape: Any) -> list[Any]:
             raise CurveError("the compound holds more than one edge or wire; give one")
         shape, kind = inner[0], inner[0].ShapeType()
     if kind == TopAbs_EDGE:
-        return [TopoDS.Edge_s(shape)]
+        return [topods_edge(shape)]
     if kind == TopAbs_WIRE:
         out = []
-        exp = BRepTools_WireExplorer(TopoDS.Wire_s(shape))
+        exp = BRepTools_WireExplorer(topods_wire(shape))
         while exp.More():
             out.append(exp.Current())
             exp.Next()

@@ -159,7 +159,9 @@ def from_occ(obj: Any) -> BSplineCurve:
     from OCP.BRep import BRep_Tool
     from OCP.Geom import Geom_Curve
     from OCP.TopAbs import TopAbs_EDGE
-    from OCP.TopoDS import TopoDS, TopoDS_Edge, TopoDS_Shape
+    from OCP.TopoDS import TopoDS_Edge, TopoDS_Shape
+
+    from .ocp_compat import topods_edge
 
     wrapped = getattr(obj, "wrapped", obj)
     if isinstance(wrapped, Geom_Curve):
@@ -167,7 +169,7 @@ def from_occ(obj: Any) -> BSplineCurve:
     if isinstance(wrapped, TopoDS_Shape):
         if wrapped.IsNull() or wrapped.ShapeType() != TopAbs_EDGE:
             raise CurveError("the shape is not an edge; pass one edge of it")
-        edge = wrapped if isinstance(wrapped, TopoDS_Edge) else TopoDS.Edge_s(wrapped)
+        edge = wrapped if isinstance(wrapped, TopoDS_Edge) else topods_edge(wrapped)
         if BRep_Tool.Degenerated_s(edge):
             raise CurveError("the edge is degenerated (it has no 3-D curve)")
         first, last = BRep_Tool.Range_s(edge)
@@ -262,7 +264,6 @@ def read_step_edges(path: str) -> list[Any]:
     from OCP.STEPControl import STEPControl_Reader
     from OCP.TopAbs import TopAbs_EDGE
     from OCP.TopExp import TopExp
-    from OCP.TopoDS import TopoDS
 
     reader = STEPControl_Reader()
     with quiet_kernel():
@@ -272,9 +273,9 @@ def read_step_edges(path: str) -> list[Any]:
     if status != IFSelect_RetDone:
         raise InputFileError(f"{path}: not a readable STEP file")
     shape = reader.OneShape()
-    from .ocp_compat import indexed_map_of_shape
+    from .ocp_compat import indexed_map_of_shape, topods_edge
 
     found = indexed_map_of_shape()()
     if not shape.IsNull():
         TopExp.MapShapes_s(shape, TopAbs_EDGE, found)
-    return [TopoDS.Edge_s(found.FindKey(i)) for i in range(1, found.Extent() + 1)]
+    return [topods_edge(found.FindKey(i)) for i in range(1, found.Extent() + 1)]

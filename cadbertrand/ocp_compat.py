@@ -3,7 +3,8 @@
 OCP 8 (build123d 0.13) moved OpenCascade's collection classes into
 ``OCP.collections`` under template names (``Array1_gp_Pnt``); OCP 7.9 (build123d 0.12,
 CadQuery 2.8) has them in their packages (``OCP.TColgp.TColgp_Array1OfPnt``). Each
-function returns the class the installed OCP has. OCP is imported only when one of
+function returns the class the installed OCP has. OCP 8 also dropped the ``_s``
+suffix of ``TopoDS``'s downcasts (``TopoDS.Edge``). OCP is imported only when one of
 them is called.
 """
 
@@ -17,6 +18,8 @@ __all__ = [
     "array1_real",
     "indexed_map_of_shape",
     "label_sequence",
+    "topods_edge",
+    "topods_wire",
 ]
 
 
@@ -81,3 +84,20 @@ def label_sequence() -> Any:
     from OCP.TDF import TDF_LabelSequence
 
     return TDF_LabelSequence
+
+
+def _downcast(name: str, shape: Any) -> Any:
+    from OCP.TopoDS import TopoDS
+
+    cast = getattr(TopoDS, f"{name}_s", None) or getattr(TopoDS, name)
+    return cast(shape)
+
+
+def topods_edge(shape: Any) -> Any:
+    """``TopoDS.Edge_s(shape)`` (OCP 7.9) or ``TopoDS.Edge(shape)`` (OCP 8)."""
+    return _downcast("Edge", shape)
+
+
+def topods_wire(shape: Any) -> Any:
+    """``TopoDS.Wire_s(shape)`` (OCP 7.9) or ``TopoDS.Wire(shape)`` (OCP 8)."""
+    return _downcast("Wire", shape)
