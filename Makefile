@@ -1,30 +1,58 @@
 # The two commands of the README: `make demo` and `make test`.
-# Both create .venv on first use and install the project into it (editable, with
-# every extra the tests need); later runs reuse it until pyproject.toml changes.
+# `make demo` creates .venv on first use (build123d 0.12 + CadQuery 2.8, OCP 7.9) and
+# installs the project into it, editable, with every extra the tests need. `make test`
+# also creates .venv-bd013 (build123d 0.13, OCP 8, no CadQuery, which cannot share
+# OCP 8) and runs the suite in both, then checks that the wheel installed beside
+# build123d 0.13 keeps it at 0.13. Later runs reuse both until pyproject.toml changes.
 
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+VENV13 := .venv-bd013
+BIN13 := $(VENV13)/bin
+STAMP13 := $(VENV13)/.installed
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test test-bd012 test-bd013 wheel-check lint bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test]' 'build123d>=0.12,<0.13'
 	touch $(STAMP)
+
+$(STAMP13): pyproject.toml
+	$(PYTHON) -m venv $(VENV13)
+	$(BIN13)/python -m pip install --quiet --upgrade pip
+	$(BIN13)/python -m pip install --quiet -e '.[test-build123d]' 'build123d>=0.13,<0.14'
+	touch $(STAMP13)
 
 demo: $(STAMP)
 	$(BIN)/cadbertrand demo
 
-test: $(STAMP)
+test: test-bd012 test-bd013 wheel-check
+
+# ruff and the whole suite with build123d 0.12 and CadQuery 2.8
+test-bd012: $(STAMP)
 	$(BIN)/python -m ruff check cadbertrand tests examples benchmarks
 	$(BIN)/python -m pytest
+
+# the whole suite again with build123d 0.13 (CadQuery tests skip, saying why)
+test-bd013: $(STAMP13)
+	$(BIN13)/python -m pytest -p no:cacheprovider
+
+# a plain install of the wheel beside build123d 0.13 must leave build123d alone
+wheel-check: $(STAMP13)
+	rm -rf build/wheel
+	$(BIN13)/python -m pip wheel --quiet --no-deps -w build/wheel .
+	$(BIN13)/python tests/wheel_check.py build/wheel
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/frames.py
 	$(BIN)/python benchmarks/mate.py
 
+lint: $(STAMP)
+	$(BIN)/python -m ruff check cadbertrand tests examples benchmarks
+
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) $(VENV13) build *.egg-info .pytest_cache .hypothesis

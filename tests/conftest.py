@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import importlib.util
+
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 
@@ -15,6 +18,13 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile("default")
+
+#: Why CadQuery tests skip: the second test environment holds build123d 0.13 (OCP 8),
+#: which CadQuery 2.8 (OCP 7.9) cannot share.
+CADQUERY_MISSING = "CadQuery is not installed (the build123d 0.13 / OCP 8 environment)"
+HAS_CADQUERY = importlib.util.find_spec("cadquery") is not None
+#: Mark a test that needs CadQuery.
+needs_cadquery = pytest.mark.skipif(not HAS_CADQUERY, reason=CADQUERY_MISSING)
 
 
 @st.composite

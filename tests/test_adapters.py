@@ -22,7 +22,7 @@ from cadbertrand import (
     to_occ_edge,
 )
 
-from .conftest import curves, sample_parameters
+from .conftest import CADQUERY_MISSING, curves, sample_parameters
 
 
 def _occ_arrays(geom):
@@ -139,7 +139,7 @@ def test_trimmed_edge_is_restricted_to_its_range():
 
 
 def test_cadquery_edges_round_trip_and_keep_weights():
-    import cadquery as cq
+    cq = pytest.importorskip("cadquery", reason=CADQUERY_MISSING)
 
     spline = cq.Workplane("XY").spline([(0, 0), (1, 2), (3, 1), (4, 3)]).val()
     curve = from_occ(spline)

@@ -15,6 +15,8 @@ from scipy.optimize import brentq
 import cadbertrand as cb
 from cadbertrand import CadBertrandError, DegenerateGeometryError
 
+from .conftest import CADQUERY_MISSING
+
 bd = pytest.importorskip("build123d")
 
 
@@ -169,7 +171,7 @@ def test_ocp_objects_in_ocp_objects_out():
 
 
 def test_cadquery_objects_in_cadquery_objects_out():
-    cq = pytest.importorskip("cadquery", reason="CadQuery is not installed with build123d 0.13")
+    cq = pytest.importorskip("cadquery", reason=CADQUERY_MISSING)
     wp = cq.Workplane("XY").spline([p[:2] for p in S_POINTS])
     pieces = cb.normal_pieces(wp)
     assert len(pieces) == 2 and all(isinstance(p, cq.Edge) for p in pieces)

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from .conftest import CADQUERY_MISSING, HAS_CADQUERY
+
 EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.py"))
 
 
@@ -17,6 +19,8 @@ def test_there_are_examples():
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
 def test_example_runs(script, tmp_path):
+    if "import cadquery" in script.read_text() and not HAS_CADQUERY:
+        pytest.skip(CADQUERY_MISSING)
     res = subprocess.run(
         [sys.executable, str(script)], capture_output=True, text=True, cwd=tmp_path, timeout=600
     )
