@@ -208,7 +208,7 @@ def _span_zeros(
     k_c, _ = _kappa(piece, cands_a, size)
     found: list[tuple[float, bool]] = []
     for t0, k0 in zip(cands_a.tolist(), k_c.tolist(), strict=True):
-        if k0 > 1e4 * tol:
+        if k0 > max(1e7 * tol, 1e-3):  # no zero near: leave it (cheap filter)
             continue
         t1 = _polish(piece, t0, lo, hi) if k0 > tol else t0
         k1, reg = _kappa(piece, np.array([t1]), size)
