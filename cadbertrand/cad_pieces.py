@@ -146,14 +146,19 @@ def _source(obj: Any) -> _Source:
     return _Source(kind, False, wire, [_edge_curve(e) for e in edges])
 
 
-def _edge_out(curve: BSplineCurve, kind: str) -> Any:
+def _label(obj: Any, label: str) -> Any:
+    obj.label = label
+    return obj
+
+
+def _edge_out(curve: BSplineCurve, kind: str, label: str) -> Any:
     from .occ import to_occ_edge
 
     edge = to_occ_edge(curve)
     if kind == "build123d":
         import build123d
 
-        return build123d.Edge(edge)
+        return _label(build123d.Edge(edge), label)
     if kind == "cadquery":
         import cadquery
 
@@ -161,7 +166,7 @@ def _edge_out(curve: BSplineCurve, kind: str) -> Any:
     return edge
 
 
-def _wire_out(curves: list[BSplineCurve], kind: str) -> Any:
+def _wire_out(curves: list[BSplineCurve], kind: str, label: str) -> Any:
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeWire
 
     from .occ import to_occ_edge
@@ -175,7 +180,7 @@ def _wire_out(curves: list[BSplineCurve], kind: str) -> Any:
     if kind == "build123d":
         import build123d
 
-        return build123d.Wire(wire)
+        return _label(build123d.Wire(wire), label)
     if kind == "cadquery":
         import cadquery
 
@@ -233,7 +238,8 @@ def normal_pieces(
         parameter), OCP ``Geom_BSplineCurve`` for a ``Geom_Curve``, edges for an
         edge (build123d ``Edge``, CadQuery ``Edge``, ``TopoDS_Edge``), wires for a
         wire (each piece the run of edges between two breaks; a closed wire's
-        first piece starts at its first edge).
+        first piece starts at its first edge). build123d pieces are labelled
+        ``"piece 0"``, ``"piece 1"``, .. (after the input's own label, if any).
 
     Raises
     ------
@@ -274,9 +280,15 @@ def normal_pieces(
         from .occ import to_occ
 
         return [to_occ(run[0]) for run in runs]
+    base = getattr(shape, "label", "") or ""
+    labels = [f"{base} piece {i}".strip() for i in range(len(runs))]
     if src.wire:
-        return [_wire_out(run, src.kind) for run in runs]
-    return [_edge_out(run[0], src.kind) for run in runs]
+        return [_wire_out(run, src.kind, lab) for run, lab in zip(runs, labels, strict=True)]
+    return [_edge_out(run[0], src.kind, lab) for run, lab in zip(runs, labels, strict=True)]
+
+
+#: Viewer colours (RGB) of the build123d combs.
+_COMB_COLOURS = {"curvature comb": (0.85, 0.4, 0.1), "torsion comb": (0.2, 0.55, 0.3)}
 
 
 def _comb_out(combs: list[Comb], kind: str, label: str) -> Any:
@@ -296,6 +308,7 @@ def _comb_out(combs: list[Comb], kind: str, label: str) -> Any:
 
         out = build123d.Compound(compound)
         out.label = label
+        out.color = build123d.Color(*_COMB_COLOURS[label])
         return out
     if kind == "cadquery":
         import cadquery
@@ -338,8 +351,8 @@ def curvature_comb(
     Returns
     -------
     :class:`cadbertrand.combs.Comb` for a ``BSplineCurve`` (its ``segments`` are a
-    ``(k, 2, 3)`` array); a build123d ``Compound`` (labelled ``"curvature comb"``)
-    of line edges for build123d input, a CadQuery ``Compound`` for CadQuery input,
+    ``(k, 2, 3)`` array); a build123d ``Compound`` (labelled ``"curvature comb"``,
+    coloured) of line edges for build123d input, a CadQuery ``Compound`` for CadQuery input,
     an OCP ``TopoDS_Compound`` for OCP input. A wire's edges share one scale.
     """
     kw = {"count": count, "max_tooth": max_tooth, "scale": scale, "outward": outward}
