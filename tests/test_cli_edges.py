@@ -112,7 +112,8 @@ def test_table_and_the_console_script(parts):
     assert lines[0].endswith("select one as " + str(parts / "curves.step") + ":INDEX")
     assert len(lines) == 2 + 2
     assert "zero curvature at t=" in lines[2] and "2 pieces" in lines[2]
-    assert "whole edge" in lines[3]
+    assert "planar" in lines[2].split()
+    assert "whole edge" in lines[3] and "circular helix" in lines[3]
 
 
 def test_bad_input(tmp_path, capsys):

@@ -2,7 +2,7 @@
 
 The blocks run in the README's order in one empty temporary folder, so a file an
 earlier block writes is there for a later one, and the python blocks share one
-namespace, as a reader's session would. Shell lines that call ``cadbertrand`` run
+namespace, as in a reader's interpreter. Shell lines that call ``cadbertrand`` run
 the command line in-process (``cadbertrand.cli.main``), and must exit 0 unless the
 line's comment says ``exit 1``; ``make TARGET`` lines are checked against the
 Makefile with ``make -n`` (running them here would run this test again). Nothing

@@ -117,11 +117,18 @@ def _breaks_text(rec: dict[str, Any]) -> str:
     return "; ".join(parts) if parts else "continuous"
 
 
+def _kinds(rec: dict[str, Any]) -> str:
+    """The pieces' kinds (planar, circular helix, ..): a true Bertrand mate exists
+    along a piece unless it is "not Bertrand" (then only the offset does)."""
+    kinds = sorted({p["kind"] for p in rec.get("pieces", [])})
+    return "/".join(kinds) if kinds else "-"
+
+
 def format_table(path: str, records: list[dict[str, Any]]) -> str:
     """The records as a table, one line an edge."""
     head = (
         f"{'index':>5}  {'type':<9} {'deg':>3} {'poles':>5} {'length':>11}  {'orient.':<8} "
-        f"{'closed':<6} {'min radius':>11}  {'mate':<11} normal"
+        f"{'closed':<6} {'min radius':>11}  {'mate':<11} {'kind':<15} normal"
     )
     lines = [f"{path}: {len(records)} distinct edges; select one as {path}:INDEX", head]
     for r in records:
@@ -134,7 +141,7 @@ def format_table(path: str, records: list[dict[str, Any]]) -> str:
             f"{r['index']:>5}  {r['type']:<9} {r.get('degree', '-')!s:>3} "
             f"{r.get('poles', '-')!s:>5} {num('length'):>11}  {r['orientation']:<8} "
             f"{('yes' if r.get('closed') else 'no'):<6} {num('min_radius'):>11}  "
-            f"{r.get('mate', 'none'):<11} {_breaks_text(r)}"
+            f"{r.get('mate', 'none'):<11} {_kinds(r):<15} {_breaks_text(r)}"
         )
     return "\n".join(lines)
 
@@ -176,9 +183,11 @@ def add_edges_command(sub: argparse._SubParsersAction) -> None:
         description="Every distinct edge of a STEP file with its index (select it as "
         "PART.step:INDEX), geometry type, degree and poles, length, orientation, whether it "
         "is closed, its smallest radius of curvature, where its principal normal vanishes "
-        "or jumps (parameters t of the curve PART.step:INDEX loads), and whether a Bertrand "
-        "mate exists along it: along the whole edge, on pieces (cadbertrand.normal_pieces), "
-        "or nowhere (a straight edge).",
+        "or jumps (parameters t of the curve PART.step:INDEX loads), and whether a mate "
+        "alpha + lambda N exists along it: along the whole edge, on pieces "
+        "(cadbertrand.normal_pieces), or nowhere (a straight edge), with the kind of each "
+        "piece: a planar curve, a circular helix or a Bertrand curve has a true Bertrand "
+        "mate, a curve that is 'not Bertrand' only the offset.",
         epilog=EDGES_EXAMPLE,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
