@@ -124,6 +124,7 @@ class _Source:
     geom: bool  # an OCP Geom_Curve (not a shape)
     wire: bool
     curves: list[BSplineCurve]
+    closed: bool = False  # a closed wire
 
 
 def _source(obj: Any) -> _Source:
@@ -143,7 +144,12 @@ def _source(obj: Any) -> _Source:
         raise CurveError(f"cannot take curves from a {type(obj).__name__}")
     edges = oriented_edges(inner)
     wire = inner.ShapeType() == TopAbs_WIRE or len(edges) > 1
-    return _Source(kind, False, wire, [_edge_curve(e) for e in edges])
+    closed = False
+    if wire:
+        from OCP.BRep import BRep_Tool
+
+        closed = BRep_Tool.IsClosed_s(inner) if inner.ShapeType() == TopAbs_WIRE else False
+    return _Source(kind, False, wire, [_edge_curve(e) for e in edges], closed)
 
 
 def _label(obj: Any, label: str) -> Any:
@@ -237,9 +243,10 @@ def normal_pieces(
         The pieces, in order, of the kind given: ``BSplineCurve`` (in the curve's own
         parameter), OCP ``Geom_BSplineCurve`` for a ``Geom_Curve``, edges for an
         edge (build123d ``Edge``, CadQuery ``Edge``, ``TopoDS_Edge``), wires for a
-        wire (each piece the run of edges between two breaks; a closed wire's
-        first piece starts at its first edge). build123d pieces are labelled
-        ``"piece 0"``, ``"piece 1"``, .. (after the input's own label, if any).
+        wire (each piece the run of edges between two breaks; on a closed wire
+        a piece runs across the first vertex when the normal is continuous
+        there). build123d pieces are labelled ``"piece 0"``, ``"piece 1"``, ..
+        (after the input's own label, if any).
 
     Raises
     ------
@@ -274,6 +281,15 @@ def normal_pieces(
         raise DegenerateGeometryError(
             "no piece has a principal normal: the curve is straight throughout"
         )
+    closing = (
+        src.closed
+        and len(runs) > 1
+        and open_run
+        and runs[0][0].domain[0] == src.curves[0].domain[0]
+        and _join_angle(runs[-1][-1], runs[0][0], zero_tol) <= angle_tol
+    )
+    if closing:  # a closed wire smooth across its first vertex: one piece across it
+        runs[0] = runs.pop() + runs[0]
     if src.kind == "curve":
         return [run[0] for run in runs]
     if src.geom:

@@ -186,3 +186,21 @@ def test_refusals_are_cadbertrand_errors():
             cb.normal_pieces(bad)
     with pytest.raises(CadBertrandError):
         cb.normal_pieces(bd.Box(1, 1, 1))
+
+
+def test_closed_wire_piece_runs_across_the_first_vertex():
+    # a yin-yang outline: the normal jumps only where the two small arcs meet (0, 0)
+    outline = bd.Wire(
+        [
+            bd.CenterArc((0, 0, 0), 2, 0, 180),
+            bd.CenterArc((-1, 0, 0), 1, 180, 180),
+            bd.CenterArc((1, 0, 0), 1, 180, -180),
+        ]
+    )
+    (piece,) = cb.normal_pieces(outline)
+    assert len(piece.edges()) == 3
+    # it starts and ends at the jump, and is the whole outline: pi 2 + pi 1 + pi 1
+    assert np.allclose(xyz(piece @ 0), (0, 0, 0), atol=1e-9)
+    assert np.allclose(xyz(piece @ 1), (0, 0, 0), atol=1e-9)
+    total = sum(occ_length(e.wrapped) for e in piece.edges())
+    assert total == pytest.approx(4 * np.pi, rel=1e-12)

@@ -85,6 +85,7 @@ def test_rational_s_curve_matches_occt():
     assert np.allclose(found, ref, rtol=0, atol=1e-11)
 
 
+@pytest.mark.filterwarnings("ignore:the curve is not a Bertrand curve")
 @pytest.mark.parametrize("c", [0.0, 0.3, -0.55])
 def test_twisted_curve_with_one_zero_of_curvature(c):
     curve = polynomial_curve(lambda t: (t, (t - c) ** 3, (t - c) ** 4), -1.0, 1.0, 4)
