@@ -24,6 +24,8 @@ import pytest
 
 from cadbertrand.cli import main
 
+from .conftest import HAS_CADQUERY
+
 ROOT = Path(__file__).parent.parent
 README = ROOT / "README.md"
 FENCE = re.compile(r"^```(\w*)\s*$")
@@ -89,8 +91,8 @@ def test_every_python_and_sh_block_runs(tmp_path, monkeypatch):
     for line, lang, body in blocks(README.read_text()):
         where = f"README line {line}"
         if lang == "python":
-            if "import cadquery" in body:
-                pytest.importorskip("cadquery", reason="CadQuery is not installed")
+            if "import cadquery" in body and not HAS_CADQUERY:
+                continue  # the build123d 0.13 environment: the other blocks still run
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", UserWarning)  # mates say what they are
                 try:
