@@ -225,8 +225,9 @@ def normal_pieces(
     stop just short of a zero of the curvature, where ``kappa L`` reaches
     ``min_curvature``); at knots and at a wire's joins where the normal jumps by
     more than ``angle_tol`` the curve is cut. Along each piece the normal is
-    defined and continuous, so a Bertrand mate (seed Def. 4.1) can be built along
-    it (:func:`cadbertrand.bertrand_mate`). See :mod:`cadbertrand.pieces`.
+    defined and continuous, so a Bertrand mate (principal normals shared, seed
+    section 1) can be built along it (:func:`cadbertrand.bertrand_mate`). See
+    :mod:`cadbertrand.pieces`.
 
     Parameters
     ----------

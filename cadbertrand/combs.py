@@ -6,7 +6,7 @@ length, along ``-N`` (outward, away from the centre of curvature; ``+N`` with
 ``B``, of signed length ``scale * tau`` (along ``-B`` where the torsion is negative).
 The tips are joined by an outline. Where the normal is undefined (zero curvature)
 a comb has no tooth and its outline is broken; nothing is guessed. The numbers come
-from :func:`cadbertrand.frenet` (seed section 3: ``kappa = |C' x C''| / |C'|^3``,
+from :func:`cadbertrand.frenet` (seed section 3.1: ``kappa = |C' x C''| / |C'|^3``,
 ``tau = det(C', C'', C''') / |C' x C''|^2``).
 """
 

@@ -251,8 +251,9 @@ def normal_breaks(
 
     Notes
     -----
-    The normal is the seed's ``N = B x T`` (section 3); a Bertrand mate
-    ``alpha + lambda N`` (Def. 4.1) exists only where it is defined and continuous.
+    The normal is the seed's ``N = B x T`` (section 3.1); a Bertrand mate
+    ``alpha + lambda N`` (whose principal normals are the curve's, seed section 1)
+    exists only where it is defined and continuous.
     """
     if curve.degree < 2:
         a, b = curve.domain
