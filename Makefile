@@ -12,6 +12,9 @@ STAMP := $(VENV)/.installed
 VENV13 := .venv-bd013
 BIN13 := $(VENV13)/bin
 STAMP13 := $(VENV13)/.installed
+# what the build123d 0.13 run covers: the whole suite by default; a list of test
+# files (the adapters, real parts, STEP round trips) if it must be shorter
+BD013_TESTS ?=
 
 .PHONY: demo test test-bd012 test-bd013 wheel-check lint bench clean
 
@@ -39,7 +42,7 @@ test-bd012: $(STAMP)
 
 # the whole suite again with build123d 0.13 (CadQuery tests skip, saying why)
 test-bd013: $(STAMP13)
-	$(BIN13)/python -m pytest -p no:cacheprovider
+	$(BIN13)/python -m pytest -p no:cacheprovider $(BD013_TESTS)
 
 # a plain install of the wheel beside build123d 0.13 must leave build123d alone
 wheel-check: $(STAMP13)
