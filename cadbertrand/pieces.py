@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 
 from .bspline import derivatives, left_piece, right_piece
 from .curve import BSplineCurve
-from .errors import DegenerateGeometryError, ParameterError
+from .errors import CurveError, DegenerateGeometryError, ParameterError
 
 __all__ = [
     "BreakKind",
@@ -98,6 +98,16 @@ class NormalBreak:
         if self.kind is BreakKind.JUMP:
             out["angle"] = self.angle
         return out
+
+
+def _positive(name: str, value: object) -> float:
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not (np.isfinite(x) and x > 0):
+        raise ParameterError(f"{name} must be a positive number, got {value!r}")
+    return x
 
 
 def sub_curve(curve: BSplineCurve, lo: float, hi: float) -> BSplineCurve:
@@ -255,6 +265,9 @@ def normal_breaks(
     ``alpha + lambda N`` (whose principal normals are the curve's, seed section 1)
     exists only where it is defined and continuous.
     """
+    if not isinstance(curve, BSplineCurve):
+        raise CurveError(f"expected a BSplineCurve, got a {type(curve).__name__}")
+    zero_tol, angle_tol = _positive("zero_tol", zero_tol), _positive("angle_tol", angle_tol)
     if curve.degree < 2:
         a, b = curve.domain
         return (NormalBreak(BreakKind.STRAIGHT, a, b),)
@@ -341,6 +354,7 @@ def piece_intervals(
     min_curvature : float
         ``kappa L`` reached at an end next to a zero of the curvature.
     """
+    min_curvature = _positive("min_curvature", min_curvature)
     if breaks is None:
         breaks = normal_breaks(curve)
     a, b = curve.domain

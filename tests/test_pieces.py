@@ -19,7 +19,9 @@ from scipy.optimize import brentq
 from cadbertrand import (
     BreakKind,
     BSplineCurve,
+    CurveError,
     DegenerateGeometryError,
+    ParameterError,
     bertrand_mate,
     frenet,
     insert_knot,
@@ -162,6 +164,14 @@ def test_build123d_helix_has_one_piece():
     assert normal_breaks(helix) == ()
     (piece,) = normal_pieces(helix)
     assert piece == helix
+
+
+def test_bad_tolerances_are_refused():
+    for kw in ({"zero_tol": 0.0}, {"angle_tol": float("nan")}, {"min_curvature": -1.0}):
+        with pytest.raises(ParameterError):
+            normal_pieces(S_CURVE, **kw)
+    with pytest.raises(CurveError):
+        normal_breaks("not a curve")
 
 
 def test_a_line_has_no_piece():
