@@ -89,6 +89,12 @@ def test_spline_and_helix(parts, capsys):
     assert not helix["closed"] and not spline["closed"]
     start = evaluate(load_curve(f"{path}:1"), helix["domain"][0])
     assert np.allclose(start, (3, 0, 0), atol=1e-6)
+    # where they are: the helix starts at (3, 0, 0) and ends at (3, 0, 10) after two
+    # turns, and halfway it is at (3, 0, 5); the S is symmetric about (15, 0, 0)
+    assert np.allclose(helix["start"], (3, 0, 0), atol=1e-6)
+    assert np.allclose(helix["end"], (3, 0, 10), atol=1e-6)
+    assert np.allclose(helix["middle"], (3, 0, 5), atol=1e-5)
+    assert np.allclose(spline["middle"], (15, 0, 0), atol=1e-6)
 
 
 def test_closed_edges_of_a_sweep(tmp_path, capsys):

@@ -55,7 +55,8 @@ def _min_radius(curve: Any) -> tuple[float | None, float | None]:
 
 
 def describe_edge(index: int, edge: Any) -> dict[str, Any]:
-    """One edge's record: geometry, length, orientation, curvature, breaks and mates."""
+    """One edge's record: geometry, length, orientation, where it is (its oriented
+    ends and the point halfway along it), curvature, breaks and mates."""
     from OCP.BRep import BRep_Tool
     from OCP.BRepAdaptor import BRepAdaptor_Curve
     from OCP.GCPnts import GCPnts_AbscissaPoint
@@ -72,9 +73,18 @@ def describe_edge(index: int, edge: Any) -> dict[str, Any]:
         return {**rec, "type": "degenerated", "error": "the edge has no 3-D curve"}
     adaptor = BRepAdaptor_Curve(edge)
     rec["type"] = _TYPES.get(str(adaptor.GetType()).split(".")[-1], "other")
-    first, last = TopExp.FirstVertex_s(edge), TopExp.LastVertex_s(edge)
+    first, last = TopExp.FirstVertex_s(edge, True), TopExp.LastVertex_s(edge, True)
     rec["closed"] = bool(not first.IsNull() and first.IsSame(last))
     rec["length"] = GCPnts_AbscissaPoint.Length_s(adaptor, 1e-9)
+    # where it is: its ends (the orientation applied) and the point halfway along
+    for key, vertex in (("start", first), ("end", last)):
+        if not vertex.IsNull():
+            p = BRep_Tool.Pnt_s(vertex)
+            rec[key] = [p.X(), p.Y(), p.Z()]
+    half = GCPnts_AbscissaPoint(adaptor, rec["length"] / 2, adaptor.FirstParameter())
+    if half.IsDone():
+        p = adaptor.Value(half.Parameter())
+        rec["middle"] = [p.X(), p.Y(), p.Z()]
     try:
         curve = from_occ(edge)
     except CadBertrandError as exc:
@@ -117,6 +127,14 @@ def _breaks_text(rec: dict[str, Any]) -> str:
     return "; ".join(parts) if parts else "continuous"
 
 
+def _point(p: list[float] | None) -> str:
+    """A point to 4 digits, rounding noise (below 1e-9 of its size) shown as 0."""
+    if p is None:
+        return "-"
+    size = max(max(abs(x) for x in p), 1e-300)
+    return "(" + ", ".join(f"{(x if abs(x) > 1e-9 * size else 0.0):.4g}" for x in p) + ")"
+
+
 def _kinds(rec: dict[str, Any]) -> str:
     """The pieces' kinds (planar, circular helix, ..): a true Bertrand mate exists
     along a piece unless it is "not Bertrand" (then only the offset does)."""
@@ -128,7 +146,7 @@ def format_table(path: str, records: list[dict[str, Any]]) -> str:
     """The records as a table, one line an edge."""
     head = (
         f"{'index':>5}  {'type':<9} {'deg':>3} {'poles':>5} {'length':>11}  {'orient.':<8} "
-        f"{'closed':<6} {'min radius':>11}  {'mate':<11} {'kind':<15} normal"
+        f"{'closed':<6} {'min radius':>11}  {'middle':<26} {'mate':<11} {'kind':<15} normal"
     )
     lines = [f"{path}: {len(records)} distinct edges; select one as {path}:INDEX", head]
     for r in records:
@@ -141,6 +159,7 @@ def format_table(path: str, records: list[dict[str, Any]]) -> str:
             f"{r['index']:>5}  {r['type']:<9} {r.get('degree', '-')!s:>3} "
             f"{r.get('poles', '-')!s:>5} {num('length'):>11}  {r['orientation']:<8} "
             f"{('yes' if r.get('closed') else 'no'):<6} {num('min_radius'):>11}  "
+            f"{_point(r.get('middle')):<26} "
             f"{r.get('mate', 'none'):<11} {_kinds(r):<15} {_breaks_text(r)}"
         )
     return "\n".join(lines)
@@ -182,7 +201,8 @@ def add_edges_command(sub: argparse._SubParsersAction) -> None:
         help="list the edges of a STEP file",
         description="Every distinct edge of a STEP file with its index (select it as "
         "PART.step:INDEX), geometry type, degree and poles, length, orientation, whether it "
-        "is closed, its smallest radius of curvature, where its principal normal vanishes "
+        "is closed, where it is (the point halfway along it; --json adds its ends), its "
+        "smallest radius of curvature, where its principal normal vanishes "
         "or jumps (parameters t of the curve PART.step:INDEX loads), and whether a mate "
         "alpha + lambda N exists along it: along the whole edge, on pieces "
         "(cadbertrand.normal_pieces), or nowhere (a straight edge), with the kind of each "
