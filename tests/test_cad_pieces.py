@@ -204,3 +204,33 @@ def test_closed_wire_piece_runs_across_the_first_vertex():
     assert np.allclose(xyz(piece @ 1), (0, 0, 0), atol=1e-9)
     total = sum(occ_length(e.wrapped) for e in piece.edges())
     assert total == pytest.approx(4 * np.pi, rel=1e-12)
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")  # offsets of non-Bertrand pieces say so
+def test_every_piece_of_real_parts_gets_a_mate(tmp_path):
+    from cadbertrand.occ import read_step_edges
+
+    with bd.BuildPart() as cup:
+        with bd.BuildSketch(bd.Plane.XZ):
+            with bd.BuildLine():
+                bd.Polyline((0, 0), (3, 0))
+                bd.Spline((3, 0), (4, 3), (3.5, 6), (5, 9))
+                bd.Polyline((5, 9), (0, 9), (0, 0))
+            bd.make_face()
+        bd.revolve(axis=bd.Axis.Z)
+        bd.fillet(cup.edges().filter_by(bd.GeomType.CIRCLE).sort_by(bd.Axis.Z)[0], 0.5)
+    path = bd.Helix(4, 12, 3)
+    coil = bd.sweep(bd.Plane(origin=path @ 0, z_dir=path % 0) * bd.Circle(0.4), path=path)
+    loft = bd.loft([bd.Rectangle(4, 2), bd.Pos(0, 0, 5) * bd.Circle(2)])
+    bd.export_step(bd.Compound([cup.part, coil, loft]), str(tmp_path / "parts.step"))
+    mated = 0
+    for edge in read_step_edges(str(tmp_path / "parts.step")):
+        try:
+            pieces = cb.normal_pieces(edge)
+        except DegenerateGeometryError:
+            continue  # straight
+        for piece in pieces:
+            report = cb.bertrand_mate(cb.from_occ(piece), 0.05, tol=1e-4).report
+            assert report.max_deviation <= 1e-4
+            mated += 1
+    assert mated >= 10
