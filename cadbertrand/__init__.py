@@ -32,6 +32,8 @@ from .cad.api import (
     write_step,
     write_stl,
 )
+from .cad_pieces import curvature_comb, normal_pieces, torsion_comb
+from .combs import Comb
 from .curve import BSplineCurve
 from .errors import (
     ArgumentTypeError,
@@ -48,6 +50,7 @@ from .frenet import FrenetFrame, FrenetMethod
 from .mate import Classification, CurveKind, MateReport, MateResult
 from .occ import from_occ, to_build123d, to_cadquery, to_occ, to_occ_edge
 from .pair_check import PairCheck
+from .pieces import BreakKind, NormalBreak, normal_breaks
 from .sources import EXAMPLES, load_curve, save_curve
 
 __version__ = "0.1.0"
@@ -70,8 +73,10 @@ __all__ = [
     "BSplineCurve",
     "BertrandMate",
     "BertrandTubes",
+    "BreakKind",
     "CadBertrandError",
     "Classification",
+    "Comb",
     "CurveError",
     "CurveTypeError",
     "CurveKind",
@@ -82,6 +87,7 @@ __all__ = [
     "KernelError",
     "MateReport",
     "MateResult",
+    "NormalBreak",
     "PairCheck",
     "ParameterError",
     "RangeError",
@@ -91,6 +97,7 @@ __all__ = [
     "bertrand_strip",
     "check_pair",
     "classify",
+    "curvature_comb",
     "derivative_curve",
     "derivatives",
     "evaluate",
@@ -98,6 +105,8 @@ __all__ = [
     "from_occ",
     "insert_knot",
     "load_curve",
+    "normal_breaks",
+    "normal_pieces",
     "pair_at",
     "plot_curves",
     "save_curve",
@@ -106,6 +115,7 @@ __all__ = [
     "to_cadquery",
     "to_occ",
     "to_occ_edge",
+    "torsion_comb",
     "tube",
     "write_step",
     "write_stl",

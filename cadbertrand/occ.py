@@ -64,8 +64,11 @@ def to_occ(curve: BSplineCurve) -> Any:
     require_kernel_degree(curve)
     from OCP.Geom import Geom_BSplineCurve
     from OCP.gp import gp_Pnt
-    from OCP.TColgp import TColgp_Array1OfPnt
-    from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
+
+    from .ocp_compat import array1_int, array1_pnt, array1_real
+
+    TColgp_Array1OfPnt, TColStd_Array1OfReal = array1_pnt(), array1_real()
+    TColStd_Array1OfInteger = array1_int()
 
     pts = curve.control_points
     poles = TColgp_Array1OfPnt(1, len(pts))
@@ -190,7 +193,9 @@ def from_occ(obj: Any, *, oriented: bool = True) -> BSplineCurve:
     from OCP.BRep import BRep_Tool
     from OCP.Geom import Geom_Curve
     from OCP.TopAbs import TopAbs_EDGE, TopAbs_REVERSED
-    from OCP.TopoDS import TopoDS, TopoDS_Edge, TopoDS_Shape
+    from OCP.TopoDS import TopoDS_Edge, TopoDS_Shape
+
+    from .ocp_compat import topods_edge
 
     wrapped = getattr(obj, "wrapped", obj)
     if isinstance(wrapped, Geom_Curve):
@@ -198,7 +203,7 @@ def from_occ(obj: Any, *, oriented: bool = True) -> BSplineCurve:
     if isinstance(wrapped, TopoDS_Shape):
         if wrapped.IsNull() or wrapped.ShapeType() != TopAbs_EDGE:
             raise CurveError("the shape is not an edge; pass one edge of it")
-        edge = wrapped if isinstance(wrapped, TopoDS_Edge) else TopoDS.Edge_s(wrapped)
+        edge = wrapped if isinstance(wrapped, TopoDS_Edge) else topods_edge(wrapped)
         if BRep_Tool.Degenerated_s(edge):
             raise CurveError("the edge is degenerated (it has no 3-D curve)")
         first, last = BRep_Tool.Range_s(edge)
@@ -303,10 +308,7 @@ def read_step_names(path: str) -> list[str]:
     from OCP.TDocStd import TDocStd_Document
     from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
-    try:
-        from OCP.TDF import TDF_LabelSequence
-    except ImportError:  # OCP 8: the collection under its template name
-        from OCP.collections import Sequence_TDF_Label as TDF_LabelSequence
+    from .ocp_compat import label_sequence
 
     doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
     reader = STEPCAFControl_Reader()
@@ -315,11 +317,11 @@ def read_step_names(path: str) -> list[str]:
         reader.ReadFile(path)
         reader.Transfer(doc)
     tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
-    labels = TDF_LabelSequence()
+    labels = label_sequence()()
     tool.GetFreeShapes(labels)
     if labels.Length() == 1 and tool.IsAssembly_s(labels.Value(1)):
         top = labels.Value(1)
-        labels = TDF_LabelSequence()
+        labels = label_sequence()()
         tool.GetComponents_s(top, labels)
 
     names = []
@@ -336,8 +338,6 @@ def read_step_edges(path: str) -> list[Any]:
     from OCP.STEPControl import STEPControl_Reader
     from OCP.TopAbs import TopAbs_EDGE
     from OCP.TopExp import TopExp
-    from OCP.TopoDS import TopoDS
-    from OCP.TopTools import TopTools_IndexedMapOfShape
 
     reader = STEPControl_Reader()
     with quiet_kernel():
@@ -347,7 +347,9 @@ def read_step_edges(path: str) -> list[Any]:
     if status != IFSelect_RetDone:
         raise InputFileError(f"{path}: not a readable STEP file")
     shape = reader.OneShape()
-    found = TopTools_IndexedMapOfShape()
+    from .ocp_compat import indexed_map_of_shape, topods_edge
+
+    found = indexed_map_of_shape()()
     if not shape.IsNull():
         TopExp.MapShapes_s(shape, TopAbs_EDGE, found)
-    return [TopoDS.Edge_s(found.FindKey(i)) for i in range(1, found.Extent() + 1)]
+    return [topods_edge(found.FindKey(i)) for i in range(1, found.Extent() + 1)]

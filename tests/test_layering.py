@@ -28,6 +28,10 @@ CORE = [
     "mate_fit",
     "bounds",
     "pair_check",
+    "pieces",
+    "combs",
+    "pointwise",
+    "checks",
 ]
 # modules that may reach the kernel, and only through a lazy import
 ADAPTER_MODULES = {"occ", "cad", "shapes"}

@@ -208,9 +208,9 @@ def _position_mode(world: World, position_mode: Any) -> bool:
 
 def _topods_wire(shape: Any) -> Any:
     """``TopoDS.Wire_s`` (OCP 7.9) or ``TopoDS.Wire`` (OCP 8, no ``_s`` suffix)."""
-    from OCP.TopoDS import TopoDS
+    from ..ocp_compat import topods_wire
 
-    return (getattr(TopoDS, "Wire_s", None) or TopoDS.Wire)(shape)
+    return topods_wire(shape)
 
 
 def _ordered_occ_edges(wire: Any) -> list[Any]:
