@@ -552,7 +552,8 @@ def bertrand_mate(
             "are not the curve's"
         )
 
-    target = Target(curve, float(distance))
+    plane = _plane(curve, tol) if cls.kind is CurveKind.PLANAR else None
+    target = Target(curve, float(distance), plane)
     target._add(check_t)  # the report's sampling, evaluated once (normals checked above)
     best = _search(curve, target, tol, angle_tol if is_pair else None, max_refinements)
     mate = best.curve
@@ -641,6 +642,18 @@ SIMPLE_START = 16
 #: A lower degree that misses by more than this (error over tolerance) where the
 #: higher degree ended is not tried again from one refinement before.
 RETRY_SCORE = 4.0
+
+
+def _plane(
+    curve: BSplineCurve, tol: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The plane of a planar curve's control points (their centroid and unit normal,
+    the least principal axis), if they lie in it within ``tol / 1000``: projecting
+    onto it then moves the mate by far less than its tolerance."""
+    pts = curve.control_points
+    origin = pts.mean(axis=0)
+    normal = np.linalg.svd(pts - origin)[2][-1]
+    return (origin, normal) if np.abs((pts - origin) @ normal).max() <= tol / 1000 else None
 
 
 def _search(

@@ -60,13 +60,33 @@ def frames(curve: BSplineCurve, t: NDArray[np.float64]) -> list:
 
 class Target:
     """``alpha + lambda N`` and ``N`` of a curve; check parameters computed once and
-    kept (fitting parameters, which no other fit shares, are not kept)."""
+    kept (fitting parameters, which no other fit shares, are not kept).
 
-    def __init__(self, curve: BSplineCurve, distance: float) -> None:
-        self.curve, self.distance = curve, distance
+    ``plane`` (a point and a unit normal), given for a planar curve, is the plane the
+    offset lies in: fitted control points are projected onto it (:meth:`flatten`).
+    Without that, the least-squares solve leaves rounding out of the plane, which
+    tilts the mate's osculating plane wherever its curvature is small (next to an
+    inflection at the end of a piece: 1.8e-4 rad at curvature 8e-5, measured), and
+    its normal with it.
+    """
+
+    def __init__(
+        self,
+        curve: BSplineCurve,
+        distance: float,
+        plane: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+    ) -> None:
+        self.curve, self.distance, self.plane = curve, distance, plane
         self.t = np.empty(0)
         self.points = np.empty((0, 3))
         self.normals = np.empty((0, 3))
+
+    def flatten(self, coefs: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Control points ((n, 3) float) projected onto :attr:`plane`, if there is one."""
+        if self.plane is None:
+            return coefs
+        origin, normal = self.plane
+        return coefs - np.outer((coefs - origin) @ normal, normal)
 
     def __call__(
         self, t: NDArray[np.float64], keep: bool = True
@@ -300,7 +320,9 @@ class Search:
                 return None
             self.fits += 1
             fit_t = gauss_samples(knots, p + 2)
-            coefs = fit_lsq(fit_t, self.target(fit_t, keep=False)[0], knots, p)
+            coefs = self.target.flatten(
+                fit_lsq(fit_t, self.target(fit_t, keep=False)[0], knots, p)
+            )
             t, bad, dev, angle = self.check(knots, p, coefs)
             last = knots, coefs
             if not bad.any():
