@@ -78,7 +78,8 @@ def _json_float(text: str) -> float:
     return value
 
 
-def _read_json(path: Path) -> Any:
+def _regular_file(path: Path, what: str) -> os.stat_result:
+    """``path``'s status, refusing a missing path or one that is not a regular file."""
     try:
         st = path.stat()
     except FileNotFoundError:
@@ -86,7 +87,12 @@ def _read_json(path: Path) -> Any:
     except OSError as exc:
         raise InputFileError(f"{path}: cannot read ({exc.strerror})") from None
     if not stat.S_ISREG(st.st_mode):
-        raise InputFileError(f"{path}: not a regular file; a curve is read from a file")
+        raise InputFileError(f"{path}: not a regular file; {what} is read from a file")
+    return st
+
+
+def _read_json(path: Path) -> Any:
+    st = _regular_file(path, "a curve")
     if st.st_size > MAX_JSON_BYTES:
         raise InputFileError(
             f"{path}: {st.st_size} bytes, more than the {MAX_JSON_BYTES} a curve file may hold"
@@ -184,14 +190,7 @@ _STEP_CACHE_SIZE = 4
 
 
 def _step_edges(path: Path) -> list[Any]:
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise InputFileError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise InputFileError(f"{path}: cannot read ({exc.strerror})") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise InputFileError(f"{path}: not a regular file; a STEP file is read from a file")
+    st = _regular_file(path, "a STEP file")
     key = (os.path.realpath(path), st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
     if key in _STEP_CACHE:
         _STEP_CACHE.move_to_end(key)

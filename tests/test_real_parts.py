@@ -446,7 +446,7 @@ def cq_module():
             cb.CurveError,
             "turns by 1.57 rad at the join of edges 0 and 1",  # (1, 0, 0) against (0, 3, 1)
         ),
-        (lambda e, w: cb.bertrand_mate(split_helix_wire(), "one"), cb.ParameterError, "distance"),
+        (lambda e, w: cb.bertrand_mate(split_helix_wire(), "one"), cb.ArgumentTypeError, "distance"),
         (lambda e, w: cb.bertrand_mate(split_helix_wire(), 1.0, tol=0), cb.ParameterError, "tol"),
         (lambda e, w: cb.bertrand_strip(w, e), cb.CurveError, "3 edges and 1 edges"),
         (lambda e, w: cb.write_step("x.step", []), cb.CurveError, "nothing to write"),

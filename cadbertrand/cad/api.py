@@ -26,8 +26,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..bertrand import pair_at as _pair_at
+from ..checks import number, positive
 from ..curve import BSplineCurve
-from ..errors import CadBertrandError, CurveError, DegenerateGeometryError, ParameterError
+from ..errors import CadBertrandError, CurveError, DegenerateGeometryError
 from ..frenet import DEFAULT_CURVATURE_RTOL, FrenetFrame, FrenetMethod
 from ..frenet import frenet as _frenet
 from ..mate import Classification, MateReport, MateResult
@@ -197,18 +198,6 @@ class WireMateReport:
     tol: float
 
 
-def _number(name: str, value: object, positive: bool = False) -> float:
-    """``value`` as a finite float (and > 0 if ``positive``), else a ParameterError."""
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        x = float("nan")
-    if not np.isfinite(x) or (positive and x <= 0):
-        kind = "a positive number" if positive else "a finite number"
-        raise ParameterError(f"{name} must be {kind}, got {value!r}")
-    return x
-
-
 def _is_closed(path: Path) -> bool:
     """Whether the wire's last edge ends where its first begins (within 1e-7 of its size)."""
     from ..bspline import evaluate
@@ -307,7 +296,7 @@ def _mate_in_world(
             check_per_span=check_per_span,
         )
         return MateResult(curve_out(path, mate, "mate", COLORS["mate"]), report)
-    distance, tol = _number("distance", distance), _number("tol", tol, positive=True)
+    distance, tol = number(distance, "distance"), positive(tol, "tol")
     closed = _is_closed(path)
     _join_check(path, distance, tol, closed)
     mates, reports = [], []
