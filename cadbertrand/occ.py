@@ -333,11 +333,19 @@ def read_step_names(path: str) -> list[str]:
 
 
 def read_step_edges(path: str) -> list[Any]:
-    """The distinct edges of a STEP file, in OCCT's exploration order (OCP ``TopoDS_Edge``)."""
+    """The distinct edges of a STEP file (OCP ``TopoDS_Edge``) as build123d lists them:
+    ``import_step(path).edges()[i]`` is edge ``i``, in the same orientation.
+
+    That is build123d's walk: OCCT's explorer over every edge occurrence, the order
+    of first occurrence, the orientation of the last one (an edge between two faces
+    occurs once in each, in opposite orientations), degenerated edges (no 3-D curve,
+    at the poles of a sphere) left out.
+    """
+    from OCP.BRep import BRep_Tool
     from OCP.IFSelect import IFSelect_RetDone
     from OCP.STEPControl import STEPControl_Reader
     from OCP.TopAbs import TopAbs_EDGE
-    from OCP.TopExp import TopExp
+    from OCP.TopExp import TopExp_Explorer
 
     reader = STEPControl_Reader()
     with quiet_kernel():
@@ -347,9 +355,14 @@ def read_step_edges(path: str) -> list[Any]:
     if status != IFSelect_RetDone:
         raise InputFileError(f"{path}: not a readable STEP file")
     shape = reader.OneShape()
-    from .ocp_compat import indexed_map_of_shape, topods_edge
+    from .ocp_compat import topods_edge
 
-    found = indexed_map_of_shape()()
+    found: dict[int, Any] = {}  # hash: the same edge in either orientation
     if not shape.IsNull():
-        TopExp.MapShapes_s(shape, TopAbs_EDGE, found)
-    return [topods_edge(found.FindKey(i)) for i in range(1, found.Extent() + 1)]
+        explorer = TopExp_Explorer(shape, TopAbs_EDGE)
+        while explorer.More():
+            edge = explorer.Current()
+            found[hash(edge)] = edge
+            explorer.Next()
+    edges = [topods_edge(e) for e in found.values()]
+    return [e for e in edges if not BRep_Tool.Degenerated_s(e)]

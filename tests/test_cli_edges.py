@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cadbertrand import evaluate, load_curve, to_occ
+from cadbertrand import InputFileError, derivatives, evaluate, load_curve, to_occ
 from cadbertrand.cli import main
 
 bd = pytest.importorskip("build123d")
@@ -43,11 +43,9 @@ def edges_json(path: Path, capsys) -> list[dict]:
 def test_filleted_box(parts, capsys):
     records = edges_json(parts / "box.step", capsys)
     kinds = {r["type"] for r in records}
-    assert kinds == {"line", "circle", "degenerated"}
+    assert kinds == {"line", "circle"}  # degenerated edges are not listed, as in build123d
     for r in records:
         # the index selects the very edge described
-        if r["type"] == "degenerated":
-            continue
         curve = load_curve(f"{parts / 'box.step'}:{r['index']}")
         assert (curve.degree, curve.n_control_points) == (r["degree"], r["poles"])
         if r["type"] == "line":
@@ -133,3 +131,20 @@ def test_bad_input(tmp_path, capsys):
         assert main(["edges", *args]) == 2
         err = capsys.readouterr().err
         assert message in err and err.count("\n") == 1
+
+
+def test_step_edges_are_build123d_edges(parts):
+    """``PART.step:i`` is build123d's ``import_step(PART).edges()[i]``, in its
+    orientation too: the same start point (``@ 0``) and tangent (``% 0``) on every
+    edge of a filleted box (most edges occur in two faces, once each way)."""
+    path = parts / "box.step"
+    theirs = bd.import_step(str(path)).edges()
+    ours = [load_curve(f"{path}:{i}") for i in range(len(theirs))]
+    with pytest.raises(InputFileError):
+        load_curve(f"{path}:{len(theirs)}")  # no more edges than build123d has
+    for curve, edge in zip(ours, theirs, strict=True):
+        start = evaluate(curve, curve.domain[0])
+        assert np.linalg.norm(start - np.array(tuple(edge @ 0))) <= 1e-9
+        tangent = derivatives(curve, curve.domain[0], 1)[1]
+        tangent = tangent / np.linalg.norm(tangent)
+        assert np.linalg.norm(tangent - np.array(tuple(edge % 0))) <= 1e-9

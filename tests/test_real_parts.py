@@ -516,10 +516,14 @@ def test_positions_on_random_splines_are_fractions_of_the_arc_length(points, fli
     # back along itself, speed 0) it loses digits, so such splines are left out.
     speed = np.linalg.norm(cb.derivatives(curve, np.linspace(a, b, 401), 1)[1], axis=1)
     assume(speed.min() > 1e-2 * speed.mean())
+    # a hairpin (speed dipping to a few % of its mean) puts the arc length's inversion,
+    # and the oracle's quadrature, off by more: 1.4e-10 of the length measured on
+    # Spline((0, 0, 0), (0, 2, 3), (0, -1, -1)), whose speed dips to 1/36 of its mean
+    rel = 1e-12 if speed.min() > 0.1 * speed.mean() else 1e-9
     total = gauss_arc_length(curve, b)
     t = brentq(lambda x: gauss_arc_length(curve, x) - u * total, a, b, xtol=1e-15)
     f = cb.frenet(edge, u)
-    assert np.linalg.norm(f.point - cb.evaluate(curve, t)) <= 1e-12 * total
+    assert np.linalg.norm(f.point - cb.evaluate(curve, t)) <= rel * total
     if abs(edge.length - total) <= 1e-9 * total:
         assert np.linalg.norm(f.point - vec(edge.position_at(u))) <= 1e-8 * total
         assert np.linalg.norm(f.tangent - vec(edge.tangent_at(u))) <= 1e-8
