@@ -95,9 +95,11 @@ def _chosen(blocks: list[NDArray[np.float64]]) -> NDArray[np.intp]:
 def chosen_control_points(curve: BSplineCurve, at: At | Sequence[At]) -> tuple[int, ...]:
     """The indices of the control points :func:`pair_at` chooses for the contacts ``at``.
 
-    Those that move the contact's leading de Boor points: at a clamped end the three
-    end points, elsewhere ``c_{r-d} .. c_r`` of the contact's span (at most
-    ``d + 1`` consecutive indices per contact). All other control points are the
+    Those that move the contact's leading de Boor points, on the side
+    :func:`pair_at` reads (see there): at a clamped end the three end points,
+    elsewhere ``c_{r-d} .. c_r`` of the span read (the contact's span, or at an
+    interior knot possibly the span on its left; at most ``d + 1`` consecutive
+    indices per contact). All other control points are the
     template's. A chosen point can keep its template position where the least
     change leaves it.
 
@@ -141,7 +143,12 @@ def pair_at(
         Angle (rad) by which the second tangent turns in the first curve's
         rectifying plane: ``T2 = cos(theta) T1 - sin(theta) B1``.
     k : float or (K,) floats
-        The free coefficient of the second leg, ``Q2 = Q1 + k R(P1 - P0) + R(P2 - P1)``.
+        The free coefficient of the second leg, ``Q2 = Q1 + k R(P1 - P0) + R(P2 - P1)``,
+        read on the side the leading points come from (see Notes). On the right-hand
+        piece ``k`` adds to ``C2''(t)`` a multiple of ``+C2'(t)``; on the mirrored
+        side ``P1 - P0`` points along ``-C'(t)``, so there ``k`` adds a multiple of
+        ``-C2'(t)``, scaled by the left-hand knot intervals. ``k = 0`` means the same
+        on both sides: ``C2'(t) = R C1'(t)`` and ``C2''(t) = R C1''(t)``.
     offset : float or (K,) floats
         Where the second curve passes: ``alpha(t) + offset N1(t)`` (not with ``through``).
     through : (3,) or (K, 3) floats, optional
@@ -168,6 +175,19 @@ def pair_at(
         For contacts outside the domain or in a shared span, malformed per-contact
         values, a template of other degree or knots, or contacts too close to be
         met together.
+
+    Notes
+    -----
+    The leading points ``P0, P1, P2`` are read on the better conditioned piece at
+    the contact (:func:`cadbertrand.bspline.leading_side`): the right-hand piece's
+    first points (Thms 3.6, 3.8), or the left-hand piece's last points mirrored,
+    ``P0 = C(t), P1 = b_{r-1}^{d-1}, P2 = b_{r-2}^{d-2}`` (Thm 3.7, always at the end
+    of the domain). Inside the domain the mirrored side is read when the left-hand
+    piece's last knot interval is the longer one: those points carry the
+    derivatives divided by the piece's first (last) intervals, so a contact one ulp
+    below a knot read on the right-hand piece would lose all its digits. At an
+    interior knot that leaves the curve only ``C^1`` the right-hand piece is read
+    (the right-hand limit of the normal, as :func:`cadbertrand.frenet` takes).
     """
     require_curve(curve)
     if template is not None:

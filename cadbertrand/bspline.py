@@ -31,6 +31,7 @@ __all__ = [
     "find_spans",
     "insert_knot",
     "leading_points_matrix",
+    "leading_side",
     "left_piece",
     "local_derivatives",
     "right_piece",
@@ -650,14 +651,46 @@ def split(curve: BSplineCurve, t: float) -> tuple[BSplineCurve, BSplineCurve]:
     return left_piece(curve, t), right_piece(curve, t)
 
 
+def leading_side(curve: BSplineCurve, t: float, count: int = 3) -> bool:
+    """Whether the leading points at ``t`` are read on the mirrored left-hand piece.
+
+    The leading points ``P_0 .. P_{count-1}`` of a piece clamped at ``t`` carry
+    ``C^(i)(t)`` divided by products of the piece's first knot intervals, so a first
+    interval ``h`` costs about ``eps / h**i``: a contact one ulp below a knot read on
+    the right-hand piece (first interval one ulp) is garbage. As for the closed
+    forms (``closed_form._side``), the side with the longer interval is taken: the
+    left-hand piece, mirrored, when its last interval ``t - t_r`` is longer than the
+    right-hand piece's first one ``t_{r+1} - t`` (always at the end of the domain,
+    never at its start). At an interior knot of multiplicity ``s`` both pieces describe
+    the same ``C, .., C^(count-1)`` only if ``d - s >= count - 1``; otherwise the
+    right-hand piece is read (the right-hand limit, as everywhere else).
+    """
+    k, d = curve.knots, curve.degree
+    a, b = curve.domain
+    if t == b:
+        return True
+    if t == a:
+        return False
+    r = int(find_spans(curve, np.array([t]))[0])
+    lo, hi = float(k[r]), float(k[r + 1])
+    if lo < t:
+        return t - lo > hi - t
+    if d - int(np.count_nonzero(k == t)) < count - 1:
+        return False
+    below = float(k[np.searchsorted(k, t, side="left") - 1])
+    return t - below > hi - t
+
+
 def leading_points_matrix(curve: BSplineCurve, t: float, count: int) -> NDArray[np.float64]:
     """``(count, n + 1)``: the leading control points of the piece at ``t`` as a linear
     map of the curve's control points (weights held fixed).
 
-    Row ``i`` gives ``P_i = sum_j A_ij b_j``: at the end of the domain the mirrored
-    last points of the left-hand piece (``b_n, b_{n-1}, ..`` on a clamped end),
-    elsewhere the first points of the right-hand piece (``b_0, b_1, ..`` at a
-    clamped start; the de Boor points ``b_r^d, b_r^{d-1}, ..`` inside, seed Thm 3.5).
+    Row ``i`` gives ``P_i = sum_j A_ij b_j``. The piece is the better conditioned of
+    the two at ``t`` (:func:`leading_side`): either the first points of the right-hand
+    piece (``b_0, b_1, ..`` at a clamped start; the de Boor points
+    ``b_r^d, b_r^{d-1}, ..`` inside, seed Thm 3.5), or the mirrored last points of the
+    left-hand piece (``b_n, b_{n-1}, ..`` on a clamped end; ``b_r^d, b_{r-1}^{d-1}, ..``
+    inside), read as the start of the reversed piece.
     For a rational curve the map acts on Cartesian points: with the weights fixed,
     ``P_i = sum_j H_ij w_j b_j / sum_j H_ij w_j`` where ``H`` is the subdivision of
     the homogeneous points.
@@ -665,9 +698,9 @@ def leading_points_matrix(curve: BSplineCurve, t: float, count: int) -> NDArray[
     u = float(check_parameters(curve, t)[0])
     n1 = curve.n_control_points
     eye = np.eye(n1)
-    at_end = u == curve.domain[1]
-    _, rows = _piece(curve.knots, curve.degree, eye, u, right=not at_end)
-    h = rows[::-1][:count] if at_end else rows[:count]
+    mirrored = leading_side(curve, u, count)
+    _, rows = _piece(curve.knots, curve.degree, eye, u, right=not mirrored)
+    h = rows[::-1][:count] if mirrored else rows[:count]
     if curve.weights is None:
         return h
     hw = h * curve.weights[None, :]

@@ -45,13 +45,23 @@ def _contact(curve, where, frac):
         inner = np.unique(curve.knots[(curve.knots > a) & (curve.knots < b)])
         t = float(inner[0]) if inner.size else a + frac * (b - a)
         return t, t
+    if where.startswith("ulps"):
+        # a few ulps beside an interior knot: one side's first knot interval is tiny
+        inner = np.unique(curve.knots[(curve.knots > a) & (curve.knots < b)])
+        t = float(inner[0]) if inner.size else a + frac * (b - a)
+        for _ in range(int(where[-1])):
+            t = float(np.nextafter(t, -np.inf if "below" in where else np.inf))
+        return t, t
     t = a + frac * (b - a)
     return t, t
 
 
+WHERE = ["start", "end", "inside", "knot", "ulps below 1", "ulps below 3", "ulps above 2"]
+
+
 @given(
     curves(min_degree=3, max_degree=7, rational=None, clamped=None),
-    st.sampled_from(["start", "end", "inside", "knot"]),
+    st.sampled_from(WHERE),
     st.floats(0.05, 0.95),
     st.floats(-np.pi, np.pi),
     st.floats(-2, 2),
@@ -93,6 +103,9 @@ def test_pair_at_matches_occt(curve, where, frac, theta, k, offset):
     else:
         r = int(find_spans(curve, np.array([t]))[0])
         allowed = set(range(r - d, r + 1))
+        if t in curve.knots:  # at a knot, the span on its left may be the one read
+            below = int(np.searchsorted(curve.knots, t, side="left")) - 1
+            allowed |= set(range(below - d, below + 1))
     assert set(changed.tolist()) <= allowed
 
 
@@ -200,7 +213,7 @@ def test_refusals():
 
 @given(
     curves(min_degree=2, max_degree=9, rational=None, clamped=None),
-    st.sampled_from(["start", "end", "inside", "knot"]),
+    st.sampled_from(WHERE),
     st.floats(0.05, 0.95),
     st.floats(-np.pi, np.pi),
 )
@@ -243,3 +256,23 @@ def test_pair_command_names_the_chosen_control_points(tmp_path):
     helix = load_curve("example:helix")
     r = int(find_spans(helix, np.array([8.03]))[0])
     assert chosen == list(range(r - 12, r + 1))
+
+
+# A knot one ulp above the contact: the right-hand piece at t = 0.7 has a first knot
+# interval of one ulp, its leading de Boor points carry eps / h**k (measured: N2 was
+# 0.13 rad from N1 in OCCT's view when they were read there).
+ULP_KNOTS = np.r_[-0.6, -0.4, -0.2, 0.0, 0.3, 0.7000000000000001, 1.0, 1.2, 1.4, 1.6]
+ULP_CURVE = BSplineCurve(3, ULP_KNOTS, np.random.default_rng(3).normal(size=(6, 3)))
+
+
+@pytest.mark.parametrize("t", [0.7, 0.6999999999999998, 0.7000000000000001, 0.7000000000000002])
+@pytest.mark.parametrize("k", [0.0, 1.5])
+def test_pair_at_beside_a_knot(t, k):
+    second = pair_at(ULP_CURVE, t, theta=1.0, k=k)
+    r1, r2 = occ_apparatus(to_occ(ULP_CURVE), t), occ_apparatus(to_occ(second), t)
+    assert angle(r1["normal"], r2["normal"]) <= ANGLE_TOL
+    b1 = np.cross(r1["tangent"], r1["normal"])
+    assert angle(r2["tangent"], np.cos(1.0) * r1["tangent"] - np.sin(1.0) * b1) <= ANGLE_TOL
+    # the indices reported are the ones moved (the template: the curve itself here)
+    moved = np.flatnonzero(np.any(second.control_points != ULP_CURVE.control_points, axis=1))
+    assert set(moved.tolist()) <= set(chosen_control_points(ULP_CURVE, t))
