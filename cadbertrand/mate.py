@@ -36,6 +36,7 @@ from .curve import BSplineCurve
 from .errors import DegenerateGeometryError, ParameterError
 from .frenet import frenet
 from .mate_fit import CHUNK, Fit, Search, Target, frames, line_angles
+from .pieces import DEFAULT_ZERO_TOL, BreakKind, NormalBreak, normal_breaks, sub_curve
 
 __all__ = [
     "Classification",
@@ -56,6 +57,13 @@ POLE_FLOOR = 256
 POLES_PER_POLE = 32
 #: About the most parameters in the report's (and the classification's) sampling.
 REPORT_SAMPLES = 400_000
+#: Curves of at most this many knot spans are searched for zeros of the curvature on
+#: every span; longer ones on the spans their samples leave in doubt.
+EXACT_SPANS = 16
+#: ``kappa L`` at a sample below which its span is searched for zeros of the curvature.
+SCREEN_KAPPA = 1e-3
+#: Turn of the normal (rad) between neighbouring samples beyond which their span is searched.
+SCREEN_ANGLE = 0.5
 
 
 class CurveKind(enum.Enum):
@@ -281,28 +289,67 @@ class MateResult(NamedTuple):
     report: MateReport
 
 
+def _breaks_text(breaks: list[NormalBreak]) -> str:
+    def one(brk: NormalBreak) -> str:
+        if brk.kind is BreakKind.STRAIGHT:
+            return f"t in [{brk.start:.9g}, {brk.end:.9g}] (straight)"
+        return f"t = {brk.start:.9g} ({brk.kind.value})"
+
+    more = f" and {len(breaks) - 5} more" if len(breaks) > 5 else ""
+    return ", ".join(one(b) for b in breaks[:5]) + more
+
+
 def _require_normal_from(
-    t: NDArray[np.float64], valid: NDArray[np.bool_], normal: NDArray[np.float64]
+    curve: BSplineCurve,
+    t: NDArray[np.float64],
+    valid: NDArray[np.bool_],
+    normal: NDArray[np.float64],
+    kappa: NDArray[np.float64],
 ) -> None:
-    """Refuse curves whose normal vanishes or flips inside, naming the intervals
-    (from the frames at the sorted parameters ``t``)."""
-    flips = np.flatnonzero(np.einsum("ij,ij->i", normal[1:], normal[:-1]) < 0)
-    bad = np.flatnonzero(~valid)
-    where = sorted(
-        {(float(t[max(i - 1, 0)]), float(t[min(i + 1, t.size - 1)])) for i in bad}
-        | {(float(t[i]), float(t[i + 1])) for i in flips}
-    )
-    if where:
-        merged: list[list[float]] = []
-        for lo, hi in where:
-            if merged and lo <= merged[-1][1]:
-                merged[-1][1] = max(merged[-1][1], hi)
-            else:
-                merged.append([lo, hi])
-        spans = ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in merged[:5])
+    """Refuse curves whose curvature vanishes somewhere (the normal is undefined there,
+    or flips), naming where.
+
+    The zeros are those of ``C' x C''`` that :func:`cadbertrand.pieces.normal_breaks`
+    finds per span (roots of a polynomial, not a sampled sign test: a normal that
+    turns fast between samples is no flip). On curves of at most
+    :data:`EXACT_SPANS` spans every span is searched; on longer ones the spans where
+    the frames at the sorted parameters ``t`` leave doubt: a normal undefined at a
+    sample, ``kappa L`` below :data:`SCREEN_KAPPA`, or a turn of more than
+    :data:`SCREEN_ANGLE` between neighbouring samples (an inflection flips ``N``).
+    """
+    k = curve.knots
+    size = max(curve.scale, np.finfo(float).tiny)
+    spans = np.unique(find_spans(curve, t))
+    if spans.size > EXACT_SPANS:
+        turn = line_angles(normal[1:], normal[:-1])
+        turn = np.where(np.einsum("ij,ij->i", normal[1:], normal[:-1]) < 0, np.pi, turn)
+        low = ~valid | (kappa * size < SCREEN_KAPPA)
+        doubt = ~(np.isfinite(turn) & (turn <= SCREEN_ANGLE)) | low[1:] | low[:-1]
+        mid = 0.5 * (t[1:] + t[:-1])
+        spans = np.unique(np.r_[find_spans(curve, mid[doubt]), find_spans(curve, t[low])])
+    found: list[NormalBreak] = []
+    runs = np.split(spans, np.flatnonzero(np.diff(spans) != 1) + 1) if spans.size else []
+    for run in runs:
+        lo, hi = float(k[run[0]]), float(k[run[-1] + 1])
+        piece = sub_curve(curve, lo, hi)
+        # kappa * piece.scale <= zero_tol * piece.scale / L: the curve's own threshold
+        zero_tol = DEFAULT_ZERO_TOL * max(piece.scale, np.finfo(float).tiny) / size
+        found += [
+            brk
+            for brk in normal_breaks(piece, zero_tol=zero_tol, angle_tol=np.pi)
+            if brk.kind is not BreakKind.JUMP
+        ]
+    hint = "cadbertrand.normal_pieces splits the curve into the pieces along which a mate exists"
+    if found:
         raise DegenerateGeometryError(
-            f"the curvature vanishes inside the curve, where the normal flips or is undefined: "
-            f"t in {spans}; split the curve there (cadbertrand.normal_pieces gives the pieces)"
+            "the curvature vanishes on the curve, so the principal normal is undefined or "
+            f"flips there: {_breaks_text(found)}; {hint}"
+        )
+    bad = np.flatnonzero(~valid)
+    if bad.size:  # below what the frame resolves, though not zero by normal_breaks
+        raise DegenerateGeometryError(
+            f"the curvature vanishes to rounding at t = {float(t[bad[0]]):.9g}: the principal "
+            f"normal is undefined there; {hint}"
         )
 
 
@@ -330,7 +377,8 @@ def _require_continuous_normal(
         raise DegenerateGeometryError(
             f"the principal normal jumps by {float(jumps[i]):.3g} rad at the knot "
             f"t = {float(at[i])!r} (the curve is not G2 there), so alpha + lambda N jumps "
-            "too; split the curve at that knot (cadbertrand.normal_pieces gives the pieces)"
+            "too; split the curve at that knot (cadbertrand.normal_pieces splits the curve "
+            "into the pieces along which a mate exists)"
         )
 
 
@@ -491,7 +539,8 @@ def bertrand_mate(
     Raises
     ------
     DegenerateGeometryError
-        Where the curvature vanishes inside the curve (the interval is named),
+        Where the curvature vanishes on the curve (the parameters are named, found
+        as roots per span by :func:`cadbertrand.pieces.normal_breaks`),
         where the normal jumps at a knot (the knot is named), or where the mate
         would not be regular: ``lambda kappa = 1`` with ``tau = 0`` (a cusp; along a
         planar curve wherever the distance reaches the radius of curvature).
@@ -530,7 +579,7 @@ def bertrand_mate(
     tau = np.concatenate([f.torsion for f in parts])
     valid = np.concatenate([f.valid for f in parts])
     normals = np.concatenate([f.normal for f in parts])
-    _require_normal_from(check_t, valid, normals)
+    _require_normal_from(curve, check_t, valid, normals, kappa)
     _require_continuous_normal(curve, distance, tol, angle_tol)
     cls = _classify(curve, check_t, kappa, tau, valid, SHAPE_RTOL)
     _require_regular_mate(curve, cls.kind, distance, check_t, kappa, tau)

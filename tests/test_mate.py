@@ -132,12 +132,46 @@ def test_a_normal_that_jumps_at_a_knot_is_refused():
         bertrand_mate(kinked, 0.1)
 
 
-def test_inflection_is_refused_with_its_interval():
+def test_inflection_is_refused_naming_where():
+    # x = 3t, y = 3t(1 - t)(1 - 2t): the curvature has the sign of y'' = 36t - 18, zero at 0.5
     s_curve = BSplineCurve(
         3, [0, 0, 0, 0, 1, 1, 1, 1], [[0, 0, 0], [1, 1, 0], [2, -1, 0], [3, 0, 0]]
     )
-    with pytest.raises(DegenerateGeometryError, match=r"t in \[0\.4"):
+    with pytest.raises(
+        DegenerateGeometryError, match=r"t = 0\.5 \(zero curvature\).*cadbertrand\.normal_pieces"
+    ):
         bertrand_mate(s_curve, 0.1)
+
+
+# Its normal turns fast (more than 90 degrees between neighbouring samples of the
+# report's sampling) but never flips: the sampled sign test once refused it.
+FAST_TURN = BSplineCurve(
+    3,
+    [0, 0, 0, 0, 1, 1, 1, 1],
+    [
+        [0.39998301, 0.47243502, 0.9481274],
+        [-0.19269279, 1.15500848, -0.75547378],
+        [0.39308341, 0.67723051, 0.7007907],
+        [-1.77910279, -1.10026837, -0.89802451],
+    ],
+)
+
+
+def test_a_fast_turning_normal_is_no_inflection():
+    from .conftest import occ_apparatus
+
+    # OCCT's curvature on a dense sampling: kappa L stays away from zero (measured
+    # 0.0063 at its least), so the normal is defined everywhere
+    geom = to_occ(FAST_TURN)
+    t = np.linspace(0.0, 1.0, 4001)
+    kappa = np.array([occ_apparatus(geom, float(x))["curvature"] for x in t])
+    assert kappa.min() * FAST_TURN.scale > 5e-3
+    distance = 0.01 * FAST_TURN.scale
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # an offset, not a Bertrand pair
+        mate, report = bertrand_mate(FAST_TURN, distance, TOL)
+    assert report.max_deviation <= TOL
+    assert _own_deviation(FAST_TURN, mate, distance) <= TOL
 
 
 @pytest.mark.parametrize("tol", [1e-4, 1e-6])
@@ -250,3 +284,31 @@ def test_mates_of_random_curves_are_within_tol_or_refused(curve, frac):
     if "not reached" not in " ".join(report.warnings):
         assert report.max_deviation <= report.tol
         assert _own_deviation(curve, mate, distance) <= report.tol
+
+
+def _refined(curve, spans):
+    """The same curve with knots inserted: ``spans`` equal spans (shape unchanged)."""
+    from cadbertrand import insert_knot
+
+    for u in np.linspace(*curve.domain, spans + 1)[1:-1]:
+        if u not in curve.knots:
+            curve = insert_knot(curve, float(u))
+    return curve
+
+
+@pytest.mark.parametrize("spans", [3, 40])  # below and above mate.EXACT_SPANS
+def test_zeros_of_the_curvature_on_long_curves(spans):
+    from cadbertrand.mate import EXACT_SPANS
+
+    s_curve = _refined(
+        BSplineCurve(3, [0, 0, 0, 0, 1, 1, 1, 1], [[0, 0, 0], [1, 1, 0], [2, -1, 0], [3, 0, 0]]),
+        spans,
+    )
+    assert (np.unique(s_curve.knots).size - 1 > EXACT_SPANS) == (spans > EXACT_SPANS)
+    with pytest.raises(DegenerateGeometryError, match=r"t = 0\.5 \(zero curvature\)"):
+        bertrand_mate(s_curve, 0.1)
+    fast = _refined(FAST_TURN, spans)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        mate, _ = bertrand_mate(fast, 0.01 * fast.scale, TOL)
+    assert _own_deviation(fast, mate, 0.01 * fast.scale) <= TOL
