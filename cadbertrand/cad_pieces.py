@@ -4,24 +4,25 @@
 :class:`~cadbertrand.BSplineCurve`, an OCP ``Geom_Curve``, ``TopoDS_Edge`` or
 ``TopoDS_Wire``, a build123d ``Edge`` or ``Wire`` (or a one-edge ``Curve``), or a
 CadQuery ``Edge``, ``Wire`` or a ``Workplane`` holding one. The mathematics is in
-the kernel-free :mod:`cadbertrand.pieces` and :mod:`cadbertrand.combs`; this module
-only takes the curves out of the shapes and puts the results back, importing the
-kernel when called.
+the kernel-free :mod:`cadbertrand.pieces` and :mod:`cadbertrand.combs`; the curves
+come out of the shapes, and the results go back, through the project's one dispatch,
+:mod:`cadbertrand.cad.world` (``as_path``, ``curve_out``, ``shape_out``), which
+imports the kernel when called.
 
-An edge is taken in its own direction: a REVERSED edge's curve is reversed, so a
-piece starts where the edge starts (as build123d's ``position_at(0)`` says). A
-wire's edges are taken in the order and direction the wire runs
-(``BRepTools_WireExplorer``), and a wire is also split at a join where the normal
-jumps or is undefined.
+The edges are walked as the caller's library walks them (see
+:mod:`cadbertrand.cad.world`): an edge in its own direction (a piece starts where
+build123d's ``position_at(0)`` says), a build123d wire's edges in ``wire.edges()``
+order, a CadQuery wire as ``BRepAdaptor_CompCurve`` runs. A wire is also split at a
+join where the normal jumps or is undefined.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from .cad.world import World, as_path, curve_out, is_closed, shape_out
 from .combs import Comb, comb
 from .curve import BSplineCurve
 from .errors import CurveError, DegenerateGeometryError
@@ -34,145 +35,11 @@ from .pieces import (
     sub_curve,
 )
 
-__all__ = ["curvature_comb", "normal_pieces", "oriented_edges", "reversed_curve", "torsion_comb"]
+__all__ = ["curvature_comb", "normal_pieces", "torsion_comb"]
 
 
-def reversed_curve(curve: BSplineCurve) -> BSplineCurve:
-    """The same curve run backwards on the same domain: ``C(a + b - t)`` (exact)."""
-    a, b = curve.domain
-    k = curve.knots
-    # the domain ends map to each other: t -> t_d + t_{m-d} - t
-    knots = (a + b) - k[::-1]
-    w = None if curve.weights is None else curve.weights[::-1]
-    return BSplineCurve(curve.degree, knots, curve.control_points[::-1], w)
-
-
-def _kind(obj: Any) -> str:
-    if isinstance(obj, BSplineCurve):
-        return "curve"
-    root = type(obj).__module__.split(".")[0]
-    if root in ("build123d", "cadquery", "OCP"):
-        return root
-    raise CurveError(
-        f"cannot take curves from a {type(obj).__name__}; expected a BSplineCurve, an OCP, "
-        "build123d or CadQuery edge or wire"
-    )
-
-
-def _unwrap(obj: Any, kind: str) -> Any:
-    """The OCP object inside a build123d / CadQuery object (a Workplane's one object)."""
-    if kind == "cadquery" and type(obj).__name__ == "Workplane":
-        vals = obj.vals()
-        if len(vals) != 1:
-            raise CurveError(f"the Workplane holds {len(vals)} objects; give it one edge or wire")
-        obj = vals[0]
-    if kind in ("build123d", "cadquery"):
-        wrapped = getattr(obj, "wrapped", None)
-        if wrapped is None:
-            raise CurveError(f"the {type(obj).__name__} is empty")
-        return wrapped
-    return obj
-
-
-def oriented_edges(shape: Any) -> list[Any]:
-    """The OCP edges of an edge or wire (``TopoDS_Shape``), in the order and
-    orientation the wire runs."""
-    from OCP.BRepTools import BRepTools_WireExplorer
-    from OCP.TopAbs import TopAbs_COMPOUND, TopAbs_EDGE, TopAbs_WIRE
-    from OCP.TopExp import TopExp_Explorer
-
-    from .ocp_compat import topods_edge, topods_wire
-
-    kind = shape.ShapeType()
-    if kind == TopAbs_COMPOUND:  # a build123d Curve: one edge or one wire inside
-        inner = []
-        for what in (TopAbs_WIRE, TopAbs_EDGE):
-            exp = TopExp_Explorer(shape, what)
-            while exp.More():
-                inner.append(exp.Current())
-                exp.Next()
-            if inner:
-                break
-        if len(inner) != 1:
-            raise CurveError("the compound holds more than one edge or wire; give one")
-        shape, kind = inner[0], inner[0].ShapeType()
-    if kind == TopAbs_EDGE:
-        return [topods_edge(shape)]
-    if kind == TopAbs_WIRE:
-        out = []
-        exp = BRepTools_WireExplorer(topods_wire(shape))
-        while exp.More():
-            out.append(exp.Current())
-            exp.Next()
-        return out
-    raise CurveError("the shape is neither an edge nor a wire")
-
-
-def _edge_curve(edge: Any) -> BSplineCurve:
-    """The edge's curve in the edge's direction (REVERSED applied)."""
-    from OCP.TopAbs import TopAbs_FORWARD, TopAbs_REVERSED
-
-    from .occ import from_occ
-
-    curve = from_occ(edge.Oriented(TopAbs_FORWARD))
-    return reversed_curve(curve) if edge.Orientation() == TopAbs_REVERSED else curve
-
-
-@dataclass(frozen=True)
-class _Source:
-    kind: str  # "curve", "OCP", "build123d", "cadquery"
-    geom: bool  # an OCP Geom_Curve (not a shape)
-    wire: bool
-    curves: list[BSplineCurve]
-    closed: bool = False  # a closed wire
-
-
-def _source(obj: Any) -> _Source:
-    kind = _kind(obj)
-    if kind == "curve":
-        return _Source(kind, False, False, [obj])
-    inner = _unwrap(obj, kind)
-    from OCP.Geom import Geom_Curve
-    from OCP.TopAbs import TopAbs_WIRE
-    from OCP.TopoDS import TopoDS_Shape
-
-    from .occ import from_occ
-
-    if isinstance(inner, Geom_Curve):
-        return _Source(kind, True, False, [from_occ(inner)])
-    if not isinstance(inner, TopoDS_Shape) or inner.IsNull():
-        raise CurveError(f"cannot take curves from a {type(obj).__name__}")
-    edges = oriented_edges(inner)
-    wire = inner.ShapeType() == TopAbs_WIRE or len(edges) > 1
-    closed = False
-    if wire:
-        from OCP.BRep import BRep_Tool
-
-        closed = BRep_Tool.IsClosed_s(inner) if inner.ShapeType() == TopAbs_WIRE else False
-    return _Source(kind, False, wire, [_edge_curve(e) for e in edges], closed)
-
-
-def _label(obj: Any, label: str) -> Any:
-    obj.label = label
-    return obj
-
-
-def _edge_out(curve: BSplineCurve, kind: str, label: str) -> Any:
-    from .occ import to_occ_edge
-
-    edge = to_occ_edge(curve)
-    if kind == "build123d":
-        import build123d
-
-        return _label(build123d.Edge(edge), label)
-    if kind == "cadquery":
-        import cadquery
-
-        return cadquery.Edge(edge)
-    return edge
-
-
-def _wire_out(curves: list[BSplineCurve], kind: str, label: str) -> Any:
+def _wire_shape(curves: list[BSplineCurve]) -> Any:
+    """An OCP ``TopoDS_Wire`` of consecutive curves."""
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeWire
 
     from .occ import to_occ_edge
@@ -182,16 +49,7 @@ def _wire_out(curves: list[BSplineCurve], kind: str, label: str) -> Any:
         maker.Add(to_occ_edge(c))
     if not maker.IsDone():  # pragma: no cover - consecutive pieces meet
         raise CurveError("OpenCascade could not join the pieces into a wire")
-    wire = maker.Wire()
-    if kind == "build123d":
-        import build123d
-
-        return _label(build123d.Wire(wire), label)
-    if kind == "cadquery":
-        import cadquery
-
-        return cadquery.Wire(wire)
-    return wire
+    return maker.Wire()
 
 
 def _join_angle(left: BSplineCurve, right: BSplineCurve, zero_tol: float) -> float:
@@ -256,17 +114,17 @@ def normal_pieces(
     CurveError
         For objects that are not curves, edges or wires.
     """
-    src = _source(shape)
+    path = as_path(shape)
     runs: list[list[BSplineCurve]] = []
     open_run = False  # whether the last run reaches the end of the previous curve
-    for i, curve in enumerate(src.curves):
+    for i, curve in enumerate(path.curves):
         breaks = normal_breaks(curve, zero_tol=zero_tol, angle_tol=angle_tol)
         spans = piece_intervals(curve, breaks, min_curvature=min_curvature)
         a, b = curve.domain
         for j, (lo, hi) in enumerate(spans):
             piece = sub_curve(curve, lo, hi)
             joins = (
-                src.wire
+                path.is_wire
                 and j == 0
                 and i > 0
                 and open_run
@@ -283,32 +141,32 @@ def normal_pieces(
             "no piece has a principal normal: the curve is straight throughout"
         )
     closing = (
-        src.closed
+        path.is_wire
         and len(runs) > 1
         and open_run
-        and runs[0][0].domain[0] == src.curves[0].domain[0]
+        and runs[0][0].domain[0] == path.curves[0].domain[0]
+        and is_closed(path)
         and _join_angle(runs[-1][-1], runs[0][0], zero_tol) <= angle_tol
     )
     if closing:  # a closed wire smooth across its first vertex: one piece across it
         runs[0] = runs.pop() + runs[0]
-    if src.kind == "curve":
+    if path.world is World.CURVE:
         return [run[0] for run in runs]
-    if src.geom:
-        from .occ import to_occ
-
-        return [to_occ(run[0]) for run in runs]
     base = getattr(shape, "label", "") or ""
     labels = [f"{base} piece {i}".strip() for i in range(len(runs))]
-    if src.wire:
-        return [_wire_out(run, src.kind, lab) for run, lab in zip(runs, labels, strict=True)]
-    return [_edge_out(run[0], src.kind, lab) for run, lab in zip(runs, labels, strict=True)]
+    if path.is_wire:
+        return [
+            shape_out(path.world, _wire_shape(run), lab)
+            for run, lab in zip(runs, labels, strict=True)
+        ]
+    return [curve_out(path, run[0], lab) for run, lab in zip(runs, labels, strict=True)]
 
 
 #: Viewer colours (RGB) of the build123d combs.
 _COMB_COLOURS = {"curvature comb": (0.85, 0.4, 0.1), "torsion comb": (0.2, 0.55, 0.3)}
 
 
-def _comb_out(combs: list[Comb], kind: str, label: str) -> Any:
+def _comb_out(combs: list[Comb], world: World, label: str) -> Any:
     from OCP.BRep import BRep_Builder
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge
     from OCP.gp import gp_Pnt
@@ -320,35 +178,24 @@ def _comb_out(combs: list[Comb], kind: str, label: str) -> Any:
     for c in combs:
         for p, q in c.segments.tolist():
             builder.Add(compound, BRepBuilderAPI_MakeEdge(gp_Pnt(*p), gp_Pnt(*q)).Edge())
-    if kind == "build123d":
-        import build123d
-
-        out = build123d.Compound(compound)
-        out.label = label
-        out.color = build123d.Color(*_COMB_COLOURS[label])
-        return out
-    if kind == "cadquery":
-        import cadquery
-
-        return cadquery.Compound(compound)
-    return compound
+    return shape_out(world, compound, label, _COMB_COLOURS[label])
 
 
 def _combs(shape: Any, quantity: str, kw: dict[str, Any]) -> Any:
-    src = _source(shape)
-    if src.kind == "curve":
-        return comb(src.curves[0], quantity, **kw)
+    path = as_path(shape)
+    if path.world is World.CURVE:
+        return comb(path.curves[0], quantity, **kw)
     if kw.get("scale") is None:
         # one scale for every edge of a wire: the largest value sets the longest tooth
-        first = [comb(c, quantity, **kw) for c in src.curves]
+        first = [comb(c, quantity, **kw) for c in path.curves]
         top = max((float(np.nanmax(np.abs(c.value))) for c in first if c.valid.any()), default=0)
-        size = max(c.scale for c in src.curves)
+        size = max(c.scale for c in path.curves)
         length = kw.get("max_tooth") or 0.1 * size
         kw = {**kw, "scale": length / top if top > 0 else 0.0}
         if not kw["scale"]:
             kw["scale"] = None
-    combs = [comb(c, quantity, **kw) for c in src.curves]
-    return _comb_out(combs, src.kind, f"{quantity} comb")
+    combs = [comb(c, quantity, **kw) for c in path.curves]
+    return _comb_out(combs, path.world, f"{quantity} comb")
 
 
 def curvature_comb(

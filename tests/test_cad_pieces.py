@@ -8,6 +8,8 @@ from ``GCPnts_AbscissaPoint``; curvature from ``BRepLProp_CLProps`` on the piece
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 import pytest
 from scipy.optimize import brentq
@@ -234,3 +236,27 @@ def test_every_piece_of_real_parts_gets_a_mate(tmp_path):
             assert report.max_deviation <= 1e-4
             mated += 1
     assert mated >= 10
+
+
+def test_a_reversed_wire_is_walked_as_build123d_walks_it():
+    # the normal jumps at both joins (the arcs turn opposite ways; a spline follows)
+    from cadbertrand.ocp_compat import topods_wire
+
+    wire = bd.Wire(
+        [
+            bd.CenterArc((0, 0, 0), 1, -90, 90),
+            bd.CenterArc((2, 0, 0), 1, 180, -90),
+            bd.Spline((2, 1, 0), (4, 3, 1), (6, 2, 2)),
+        ]
+    )
+    flipped = bd.Wire(topods_wire(wire.wrapped.Reversed()))
+    assert not flipped.is_forward
+    for w in (wire, flipped):
+        pieces = cb.normal_pieces(w)
+        assert len(pieces) == 3
+        # build123d's own positions: the first piece starts at w @ 0, the last ends at w @ 1
+        assert np.allclose(xyz(pieces[0] @ 0), xyz(w @ 0), atol=1e-9)
+        assert np.allclose(xyz(pieces[-1] @ 1), xyz(w @ 1), atol=1e-9)
+        # and the pieces run in build123d's order: piece i starts where piece i - 1 ends
+        for before, after in pairwise(pieces):
+            assert np.allclose(xyz(before @ 1), xyz(after @ 0), atol=1e-9)

@@ -36,7 +36,7 @@ from ..mate import classify as _classify
 from ..pair_check import PairCheck
 from ..pair_check import check_pair as _check_pair
 from ..shapes import wire_of
-from .world import Path, World, as_path, curve_out, shape_out, to_shape
+from .world import Path, World, as_path, curve_out, is_closed, shape_out, to_shape
 
 __all__ = [
     "WireMateReport",
@@ -209,15 +209,6 @@ def _number(name: str, value: object, positive: bool = False) -> float:
     return x
 
 
-def _is_closed(path: Path) -> bool:
-    """Whether the wire's last edge ends where its first begins (within 1e-7 of its size)."""
-    from ..bspline import evaluate
-
-    first, last = path.curves[0], path.curves[-1]
-    gap = float(np.linalg.norm(evaluate(first, first.domain[0]) - evaluate(last, last.domain[1])))
-    return len(path.curves) > 1 and gap <= 1e-7 * max(1.0, first.scale, last.scale)
-
-
 def _join_check(path: Path, distance: float, tol: float, closed: bool) -> None:
     """Refuse wires whose mate would jump at a join (the normal jumps or vanishes there);
     a closed wire's closing join included."""
@@ -234,7 +225,8 @@ def _join_check(path: Path, distance: float, tol: float, closed: bool) -> None:
         if not (fa.valid and fb.valid):
             raise DegenerateGeometryError(
                 f"the principal normal is undefined {where}: the mate has no start there; "
-                "split the wire at the join"
+                "cadbertrand.normal_pieces splits the wire into the pieces along which a mate "
+                "exists"
             )
         jump = float(
             np.linalg.norm(fb.point + distance * fb.normal - fa.point - distance * fa.normal)
@@ -243,7 +235,8 @@ def _join_check(path: Path, distance: float, tol: float, closed: bool) -> None:
             angle = float(np.arccos(np.clip(fa.normal @ fb.normal, -1.0, 1.0)))
             raise DegenerateGeometryError(
                 f"the normal jumps by {angle:.3g} rad {where}: the mates of the two edges "
-                f"would be {jump:.3g} apart (tol {tol:g}); mate the edges one by one"
+                f"would be {jump:.3g} apart (tol {tol:g}); cadbertrand.normal_pieces splits the "
+                "wire into the pieces along which a mate exists"
             )
 
 
@@ -308,7 +301,7 @@ def _mate_in_world(
         )
         return MateResult(curve_out(path, mate, "mate", COLORS["mate"]), report)
     distance, tol = _number("distance", distance), _number("tol", tol, positive=True)
-    closed = _is_closed(path)
+    closed = is_closed(path)
     _join_check(path, distance, tol, closed)
     mates, reports = [], []
     for c in path.curves:

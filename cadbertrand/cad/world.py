@@ -46,6 +46,7 @@ __all__ = [
     "as_path",
     "curve_out",
     "curves_of",
+    "is_closed",
     "shape_out",
     "to_shape",
     "world_of",
@@ -332,6 +333,16 @@ def as_path(obj: Any, position_mode: Any = None) -> Path:
     from OCP.Geom import Geom_Curve
 
     return Path(world, (from_occ(obj),), is_geom=isinstance(obj, Geom_Curve))
+
+
+def is_closed(path: Path) -> bool:
+    """Whether a chain of edges is closed: its last edge ends where its first begins
+    (within 1e-7 of its size)."""
+    from ..bspline import evaluate
+
+    first, last = path.curves[0], path.curves[-1]
+    gap = float(np.linalg.norm(evaluate(first, first.domain[0]) - evaluate(last, last.domain[1])))
+    return len(path.curves) > 1 and gap <= 1e-7 * max(1.0, first.scale, last.scale)
 
 
 def curves_of(obj: Any) -> list[BSplineCurve]:
