@@ -57,9 +57,6 @@ POLE_FLOOR = 256
 POLES_PER_POLE = 32
 #: About the most parameters in the report's (and the classification's) sampling.
 REPORT_SAMPLES = 400_000
-#: Curves of at most this many knot spans are searched for zeros of the curvature on
-#: every span; longer ones on the spans their samples leave in doubt.
-EXACT_SPANS = 16
 #: ``kappa L`` at a sample below which its span is searched for zeros of the curvature.
 SCREEN_KAPPA = 1e-3
 #: Turn of the normal (rad) between neighbouring samples beyond which their span is searched.
@@ -311,22 +308,23 @@ def _require_normal_from(
 
     The zeros are those of ``C' x C''`` that :func:`cadbertrand.pieces.normal_breaks`
     finds per span (roots of a polynomial, not a sampled sign test: a normal that
-    turns fast between samples is no flip). On curves of at most
-    :data:`EXACT_SPANS` spans every span is searched; on longer ones the spans where
-    the frames at the sorted parameters ``t`` leave doubt: a normal undefined at a
-    sample, ``kappa L`` below :data:`SCREEN_KAPPA`, or a turn of more than
-    :data:`SCREEN_ANGLE` between neighbouring samples (an inflection flips ``N``).
+    turns fast between samples is no flip). It searches the spans where the frames at
+    the sorted parameters ``t`` leave any doubt: a normal undefined at a sample,
+    ``kappa L`` below :data:`SCREEN_KAPPA` at one, or a turn of more than
+    :data:`SCREEN_ANGLE` between neighbouring samples (an inflection flips ``N``, a
+    turn of about ``pi``). The rest, where the normal turns gently between samples
+    that all have curvature, it clears without the root search (measured: 1 to 3 ms a
+    span; on every span of the helix example, 8 spans of degree 12, 22 ms, 40% of
+    its whole mate).
     """
     k = curve.knots
     size = max(curve.scale, np.finfo(float).tiny)
-    spans = np.unique(find_spans(curve, t))
-    if spans.size > EXACT_SPANS:
-        turn = line_angles(normal[1:], normal[:-1])
-        turn = np.where(np.einsum("ij,ij->i", normal[1:], normal[:-1]) < 0, np.pi, turn)
-        low = ~valid | (kappa * size < SCREEN_KAPPA)
-        doubt = ~(np.isfinite(turn) & (turn <= SCREEN_ANGLE)) | low[1:] | low[:-1]
-        mid = 0.5 * (t[1:] + t[:-1])
-        spans = np.unique(np.r_[find_spans(curve, mid[doubt]), find_spans(curve, t[low])])
+    turn = line_angles(normal[1:], normal[:-1])
+    turn = np.where(np.einsum("ij,ij->i", normal[1:], normal[:-1]) < 0, np.pi, turn)
+    low = ~valid | (kappa * size < SCREEN_KAPPA)
+    doubt = ~(np.isfinite(turn) & (turn <= SCREEN_ANGLE)) | low[1:] | low[:-1]
+    mid = 0.5 * (t[1:] + t[:-1])
+    spans = np.unique(np.r_[find_spans(curve, mid[doubt]), find_spans(curve, t[low])])
     found: list[NormalBreak] = []
     runs = np.split(spans, np.flatnonzero(np.diff(spans) != 1) + 1) if spans.size else []
     for run in runs:

@@ -296,15 +296,13 @@ def _refined(curve, spans):
     return curve
 
 
-@pytest.mark.parametrize("spans", [3, 40])  # below and above mate.EXACT_SPANS
-def test_zeros_of_the_curvature_on_long_curves(spans):
-    from cadbertrand.mate import EXACT_SPANS
-
+@pytest.mark.parametrize("spans", [3, 40])
+def test_zeros_of_the_curvature_on_refined_curves(spans):
     s_curve = _refined(
         BSplineCurve(3, [0, 0, 0, 0, 1, 1, 1, 1], [[0, 0, 0], [1, 1, 0], [2, -1, 0], [3, 0, 0]]),
         spans,
     )
-    assert (np.unique(s_curve.knots).size - 1 > EXACT_SPANS) == (spans > EXACT_SPANS)
+    assert np.unique(s_curve.knots).size - 1 == spans
     with pytest.raises(DegenerateGeometryError, match=r"t = 0\.5 \(zero curvature\)"):
         bertrand_mate(s_curve, 0.1)
     fast = _refined(FAST_TURN, spans)
