@@ -142,8 +142,11 @@ def check_pair(
     plane (bracketed on a dense sampling of ``b``, then bisection), the crossing
     nearest the normal line. A pair needs, everywhere: the line meets ``b``
     (miss <= ``tol``), the normals there are parallel (<= ``angle_tol`` rad), the
-    distance along the normal is constant (range <= ``tol``) and so is the angle
-    between the tangents (range <= ``angle_tol``).
+    distance along the normal is constant (some ``lambda`` within ``tol`` of every
+    distance: a range <= ``2 tol``) and so is the angle between the tangents (a range
+    <= ``2 angle_tol``). So a mate that :func:`cadbertrand.bertrand_mate` fitted within
+    ``tol`` of ``alpha + lambda N`` passes with the same ``tol``: its distances lie in
+    ``[lambda - tol, lambda + tol]``.
 
     The default ``angle_tol`` of 1e-4 rad admits mates fitted to ``tol = 1e-6``:
     a position error ``e`` shows in the normal roughly as ``e / h^2`` over a span ``h``
@@ -192,8 +195,8 @@ def check_pair(
         miss <= tol
         and np.isfinite(nang)
         and nang <= angle_tol
-        and np.ptp(lam) <= tol
-        and np.ptp(tang) <= angle_tol
+        and np.ptp(lam) <= 2.0 * tol
+        and np.ptp(tang) <= 2.0 * angle_tol
     )
     return PairCheck(
         is_pair=is_pair,
