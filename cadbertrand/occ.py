@@ -268,7 +268,12 @@ def write_step(path: str, shapes: list[tuple[Any, ...]], assembly: str | None = 
     tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
     colors = XCAFDoc_DocumentTool.ColorTool_s(doc.Main())
     top = tool.NewShape()
-    TDataStd_Name.Set_s(top, TCollection_ExtendedString(assembly or Path(path).stem or "shapes"))
+    # the assembly's name must differ from its parts' (CadQuery's importStep finds no
+    # parts in an assembly named like one of them, as helix.step holding "helix" was)
+    top_name = assembly or Path(path).stem or "shapes"
+    if top_name in {item[0] for item in shapes}:
+        top_name = f"{top_name} assembly"
+    TDataStd_Name.Set_s(top, TCollection_ExtendedString(top_name))
     seen: set[str] = set()
     for item in shapes:
         name, shape = item[0], item[1]

@@ -352,6 +352,12 @@ def test_step_files_open_in_cadquery(tmp_path, helix_pair, cq):
     back = cq.Assembly.importStep(str(cq_path))
     assert list(back.objects)[1:] == ["spline", "tube"]
     assert abs(back.objects["tube"].obj.Volume() - solid.Volume()) <= 1e-6 * solid.Volume()
+    # a file named like one of its parts (make demo's helix.step holds "helix"):
+    # CadQuery found no parts in it while the assembly bore the part's name
+    same = tmp_path / "spline.step"
+    cb.write_step(str(same), {"spline": edge, "tube": solid})
+    back = cq.Assembly.importStep(str(same))
+    assert [n for n in back.objects if n != back.name] == ["spline", "tube"]
 
 
 def test_builder_mode(helix_pair, tmp_path):
