@@ -17,7 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from . import checks
 from .bspline import derivatives
+from .checks import positive, require_curve
 from .curve import BSplineCurve
 from .errors import ParameterError
 from .frenet import frenet
@@ -114,6 +116,11 @@ def arc_length_parameters(curve: BSplineCurve, count: int) -> NDArray[np.float64
     return u
 
 
+#: The most teeth a comb may have (per edge): a viewer shows no more, and each
+#: tooth costs an arc-length inversion.
+MAX_TEETH = 10_000
+
+
 def comb(
     curve: BSplineCurve,
     quantity: str = "curvature",
@@ -130,7 +137,7 @@ def comb(
     curve : BSplineCurve
     quantity : {"curvature", "torsion"}
     count : int
-        Teeth, evenly spaced in arc length, ends included.
+        Teeth, evenly spaced in arc length, ends included: 2 to :data:`MAX_TEETH`.
     max_tooth : float, optional
         Length of the longest tooth; default a tenth of the curve's size
         (``curve.scale``). Ignored when ``scale`` is given.
@@ -146,11 +153,12 @@ def comb(
     ParameterError
         For an unknown quantity, a bad count or a non-positive length.
     """
+    require_curve(curve)
     if quantity not in ("curvature", "torsion"):
         raise ParameterError(f"quantity must be 'curvature' or 'torsion', got {quantity!r}")
-    for name, value in (("max_tooth", max_tooth), ("scale", scale)):
-        if value is not None and not (np.isfinite(value) and value > 0):
-            raise ParameterError(f"{name} must be a positive number, got {value!r}")
+    count = checks.count(count, "count", 2, MAX_TEETH)
+    max_tooth = None if max_tooth is None else positive(max_tooth, "max_tooth")
+    scale = None if scale is None else positive(scale, "scale")
     t = arc_length_parameters(curve, count)
     f = frenet(curve, t)
     if quantity == "curvature":

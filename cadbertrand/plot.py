@@ -23,9 +23,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bspline import evaluate
-from .checks import count, guarded, require_curves
+from .checks import count, fmt, guarded, require_curves
 from .combs import comb as make_comb
 from .curve import BSplineCurve
+from .errors import ArgumentTypeError
 
 __all__ = ["plot_curves", "view_basis"]
 
@@ -157,6 +158,14 @@ def plot_curves(
     require_curves(curves, names)
     samples = count(samples, "samples", 2, 100_000)
     dpi = count(dpi, "dpi", 10, 1000)
+    if normals_between is not None:
+        if not (isinstance(normals_between, (tuple, list)) and len(normals_between) == 2):
+            raise ArgumentTypeError(
+                f"normals_between must be a pair of curve indices, got {fmt(normals_between)}"
+            )
+        normals_between = tuple(
+            count(k, "normals_between", 0, len(curves) - 1) for k in normals_between
+        )
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D

@@ -445,6 +445,11 @@ def test_dash_prints_the_frames(workdir, capfd, monkeypatch):
 
 # ---------------------------------------------------------------------------- the API
 C = BSplineCurve(**GOOD)
+
+
+def _bd_circle():
+    bd = pytest.importorskip("build123d")
+    return bd.Edge.make_circle(2.0)
 LINE_CURVE = BSplineCurve(**LINE)
 DEG30 = BSplineCurve(30, [0] * 31 + [1] * 31, np.random.default_rng(0).normal(size=(31, 3)))
 
@@ -563,6 +568,17 @@ API_CASES = {
     "plot_curves(p, [c], names=[1])": lambda p: cb.plot_curves(p / "x.png", [C], [1]),
     "plot_curves(p, [c], samples=10**9)": lambda p: cb.plot_curves(p / "x.png", [C], samples=10**9),
     "plot_curves(p, [c], dpi=0)": lambda p: cb.plot_curves(p / "x.png", [C], dpi=0),
+    "plot_curves(p, [c, c], normals_between=(0, 5))": lambda p: cb.plot_curves(
+        p / "x.png", [C, C], normals_between=(0, 5)
+    ),
+    "plot_curves(p, [c], normals_between=3)": lambda p: cb.plot_curves(
+        p / "x.png", [C], normals_between=3
+    ),
+    "curvature_comb(c, count=10**9)": lambda p: cb.curvature_comb(C, count=10**9),
+    "frenet(build123d edge, 'a')": lambda p: cb.frenet(_bd_circle(), "a"),
+    "frenet(build123d edge, [[0.5]])": lambda p: cb.frenet(_bd_circle(), [[0.5]]),
+    "torsion_comb(c, count=1.5)": lambda p: cb.torsion_comb(C, count=1.5),
+    "curvature_comb(c, max_tooth=-1)": lambda p: cb.curvature_comb(C, max_tooth=-1.0),
 }
 
 

@@ -64,7 +64,7 @@ def test_no_tooth_where_the_curvature_vanishes():
     assert comb.t[1] == pytest.approx(0.5, abs=1e-9)
     assert not comb.valid[1] and comb.valid[[0, 2]].all()
     assert len(comb.teeth) == 2 and len(comb.outline) == 0
-    with pytest.raises(ParameterError):
+    with pytest.raises(cb.RangeError):  # a count outside 2..MAX_TEETH
         cb.curvature_comb(s_curve, count=1)
     with pytest.raises(ParameterError):
         cb.torsion_comb(s_curve, max_tooth=-1.0)

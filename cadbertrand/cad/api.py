@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..bertrand import pair_at as _pair_at
-from ..checks import number, positive
+from ..checks import number, parameters, positive
 from ..curve import BSplineCurve
 from ..errors import CadBertrandError, CurveError, DegenerateGeometryError
 from ..frenet import DEFAULT_CURVATURE_RTOL, FrenetFrame, FrenetMethod
@@ -103,7 +103,7 @@ def frenet(
     if path.uses_parameters:
         return _frenet(path.curves[0], t, method=method, curvature_rtol=curvature_rtol)
     scalar = np.ndim(t) == 0
-    u = np.atleast_1d(np.asarray(t, dtype=np.float64)).copy()
+    u = np.atleast_1d(parameters(t)).astype(np.float64)
     index, params = path.locate(u)
     parts: list[FrenetFrame | None] = [None] * len(path.curves)
     for i in np.unique(index):

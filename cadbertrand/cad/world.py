@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..checks import parameters
 from ..curve import BSplineCurve
 from ..errors import CurveError, CurveTypeError, ParameterError
 
@@ -140,7 +141,7 @@ class Path:
 
     def locate(self, positions: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
         """``(m,) int, (m,) float``: the edge and the curve parameter of each position."""
-        u = np.atleast_1d(np.asarray(positions, dtype=np.float64))
+        u = np.atleast_1d(parameters(positions)).astype(np.float64)
         if u.ndim != 1 or not np.all(np.isfinite(u)):
             raise ParameterError(f"positions must be finite numbers, got {positions!r}")
         if self.uses_parameters:
