@@ -10,6 +10,7 @@ one-line message on stderr, no traceback, no output file). JSON and
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 import warnings
@@ -94,6 +95,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (OverflowError, FloatingPointError, RecursionError, MemoryError) as exc:
         _refuse(args.command, translate(exc) or exc)
         return 2
+    except BrokenPipeError:
+        # the reader of standard output stopped (``cadbertrand edges x.step | head``):
+        # nothing more to say, and nothing to flush at exit (which would raise again)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141  # 128 + SIGPIPE, as a shell reports a command ended by it
     except KeyboardInterrupt:  # pragma: no cover - interactive only
         print("cadbertrand: interrupted", file=sys.stderr)
         return 130

@@ -4,10 +4,11 @@ output writing and progress."""
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -49,7 +50,15 @@ CURVE_HELP = (
 
 
 class Parser(argparse.ArgumentParser):
-    """An argument parser whose usage errors are one line and exit with status 2."""
+    """An argument parser whose usage errors are one line and exit with status 2, and
+    which reads ``-1e-3`` as a number (argparse's own test for negative numbers knows
+    only ``-1`` and ``-0.5``, so ``--distance -1e-1`` was "expected one argument")."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(
+            r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$"
+        )
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")

@@ -88,7 +88,8 @@ def _cmd_mate(args: argparse.Namespace) -> int:
     )
     print(f"mate: degree {report.degree}, {report.n_control_points} control points")
     print(
-        f"max deviation from alpha + {report.distance:g} N: {report.max_deviation:.3g} "
+        f"max deviation from alpha {'-' if report.distance < 0 else '+'} "
+        f"{abs(report.distance):g} N: {report.max_deviation:.3g} "
         f"(tol {report.tol:g}, {report.check_samples} check points)"
     )
     print(f"max angle between the normals: {report.max_normal_angle:.3g} rad")
