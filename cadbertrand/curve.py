@@ -109,7 +109,7 @@ class BSplineCurve:
         bad = np.flatnonzero(~np.isfinite(knots))
         if bad.size:
             raise CurveError(f"knot {bad[0]} is not finite: {float(knots[bad[0]])}")
-        dec = np.flatnonzero(np.diff(knots) < 0)
+        dec = np.flatnonzero(knots[1:] < knots[:-1])  # no subtraction: it can overflow
         if dec.size:
             i = int(dec[0])
             raise CurveError(
