@@ -259,6 +259,7 @@ def write_step(path: str, shapes: list[tuple[Any, ...]], assembly: str | None = 
     from OCP.TCollection import TCollection_ExtendedString
     from OCP.TDataStd import TDataStd_Name
     from OCP.TDocStd import TDocStd_Document
+    from OCP.TopAbs import TopAbs_COMPOUND
     from OCP.TopLoc import TopLoc_Location
     from OCP.XCAFDoc import XCAFDoc_ColorGen, XCAFDoc_DocumentTool
 
@@ -283,7 +284,7 @@ def write_step(path: str, shapes: list[tuple[Any, ...]], assembly: str | None = 
         seen.add(name)
         if not tool.FindShape(shape).IsNull():  # the same shape twice: a part each
             shape = BRepBuilderAPI_Copy(shape).Shape()
-        part = tool.AddShape(shape, False)
+        part = tool.AddShape(shape, shape.ShapeType() == TopAbs_COMPOUND)
         TDataStd_Name.Set_s(part, TCollection_ExtendedString(name))
         instance = tool.AddComponent(top, part, TopLoc_Location())
         TDataStd_Name.Set_s(instance, TCollection_ExtendedString(name))

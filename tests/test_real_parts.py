@@ -354,6 +354,14 @@ def test_step_files_open_in_cadquery(tmp_path, helix_pair, cq):
     assert abs(back.objects["tube"].obj.Volume() - solid.Volume()) <= 1e-6 * solid.Volume()
     # a file named like one of its parts (make demo's helix.step holds "helix"):
     # CadQuery found no parts in it while the assembly bore the part's name
+    # a comb (a compound of edges) is an assembly of its teeth there: CadQuery
+    # refused a compound part ("not a subshape of the current node")
+    comb_path = tmp_path / "comb.step"
+    cb.write_step(str(comb_path), {"spline": edge, "comb": cb.curvature_comb(edge, count=12)})
+    back = cq.Assembly.importStep(str(comb_path))
+    names = [n for n in back.objects if n != back.name]
+    assert names[0] == "spline" and "comb" in names
+    assert sum(n.startswith("comb/") for n in names) == 12 + 11  # teeth and outline
     same = tmp_path / "spline.step"
     cb.write_step(str(same), {"spline": edge, "tube": solid})
     back = cq.Assembly.importStep(str(same))
