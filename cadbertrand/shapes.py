@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 from .bounds import curvature_reaches
 from .checks import guarded, positive, require_curve
 from .curve import BSplineCurve
-from .errors import CurveError, InputFileError
+from .errors import CurveError, InputFileError, KernelError
 from .frenet import frenet
 from .occ import quiet_kernel, to_occ, to_occ_edge
 from .shape_checks import require_deflection, require_shapes
@@ -49,7 +49,7 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
         close.
     """
     start = _check_tube_radius(curve, radius)
-    return _sweep_circle([to_occ_edge(curve)], start.point, start.tangent, radius)
+    return _sweep_circle([curve], [to_occ_edge(curve)], start.point, start.tangent, radius)
 
 
 #: Largest turn of the tangent (rad) at a join of a wire that a tube follows smoothly.
@@ -77,7 +77,7 @@ def tube_along(curves: Sequence[BSplineCurve], radius: float) -> Any:
                 "a tube would kink there; give the edges one by one"
             )
     start = starts[0]
-    return _sweep_circle([wire_of(curves)], start.point, start.tangent, radius)
+    return _sweep_circle(curves, [wire_of(curves)], start.point, start.tangent, radius)
 
 
 def _check_tube_radius(curve: BSplineCurve, radius: float) -> Any:
@@ -101,14 +101,44 @@ def _check_tube_radius(curve: BSplineCurve, radius: float) -> Any:
     return start
 
 
-def _sweep_circle(spine_parts: Sequence[Any], point: Any, tangent: Any, radius: float) -> Any:
+#: Largest departure of a tube's side from the radius handed back, relative to the
+#: radius: ten times the sweep's approximation tolerance (``SWEEP_TOL``) and far below
+#: a mesh's usual deflection (a few per cent of the radius), yet a hundred times
+#: below the 15 % by which OCCT's corrected-Frenet sweep misses on some spines.
+TUBE_TOL = 1e-3
+
+#: OCCT's 3-D and boundary approximation tolerance for the sweep, relative to the radius.
+SWEEP_TOL = 1e-4
+
+
+def _sweep_circle(
+    curves: Sequence[BSplineCurve],
+    spine_parts: Sequence[Any],
+    point: Any,
+    tangent: Any,
+    radius: float,
+) -> Any:
     """OCCT's pipe sweep of a circle (in the normal plane at ``point``) along the
-    edges or wire ``spine_parts``, corrected-Frenet mode, closed into a solid."""
+    edges or wire ``spine_parts`` (the ``curves``), closed into a solid and measured.
+
+    The corrected-Frenet trihedron (``GeomFill_CorrectedFrenet``) comes first: it
+    follows the tangent with as little rotation as it can and does not flip at
+    inflections. On some spines (high-degree rational B-splines) its rotation law
+    is wrong by far more than any tolerance -- the profile tilts out of the normal
+    plane, the side strays by 15 % of the radius -- so every sweep is measured
+    (:func:`_tube_error`) and a sweep off by more than ``TUBE_TOL`` of the radius
+    is replaced by the discrete trihedron's (``GeomFill_DiscreteTrihedron``, also
+    free of flips); if that misses too, the tube is refused.
+
+    Raises
+    ------
+    CurveError
+        If OCCT can sweep no tube at all.
+    KernelError
+        If every sweep OCCT makes is off by more than ``TUBE_TOL`` (the error named).
+    """
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeWire
-    from OCP.BRepCheck import BRepCheck_Analyzer
-    from OCP.BRepOffsetAPI import BRepOffsetAPI_MakePipeShell
     from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt
-    from OCP.Standard import Standard_Failure
     from OCP.TopAbs import TopAbs_WIRE
 
     if len(spine_parts) == 1 and spine_parts[0].ShapeType() == TopAbs_WIRE:
@@ -120,21 +150,164 @@ def _sweep_circle(spine_parts: Sequence[Any], point: Any, tangent: Any, radius: 
         spine = maker.Wire()
     axis = gp_Ax2(gp_Pnt(*point.tolist()), gp_Dir(*tangent.tolist()))
     profile = BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(gp_Circ(axis, radius)).Edge()).Wire()
+    failure, misses = "", []
+    for mode in ("corrected Frenet", "discrete"):
+        shape, failure = _pipe(spine, profile, mode, radius)
+        if shape is None:
+            continue
+        side, volume = _tube_error(shape, curves, radius)
+        if side <= TUBE_TOL and volume <= 2 * TUBE_TOL:
+            return shape
+        misses.append(f"{mode}: side {side:.3g}, volume {volume:.3g}")
+    if not misses:
+        raise CurveError(failure)
+    raise KernelError(
+        f"OpenCascade's sweep misses the tube of radius {radius:g} (largest relative error "
+        f"of {'; '.join(misses)}; at most {TUBE_TOL:g} accepted): no tube made"
+    )
+
+
+def _pipe(spine: Any, profile: Any, mode: str, radius: float) -> tuple[Any, str]:
+    """One sweep of ``profile`` along ``spine`` with the trihedron ``mode``, closed into
+    a valid solid: ``(solid, "")``, or ``(None, why not)``."""
+    from OCP.BRepCheck import BRepCheck_Analyzer
+    from OCP.BRepOffsetAPI import BRepOffsetAPI_MakePipeShell
+    from OCP.Standard import Standard_Failure
+
     try:
         with quiet_kernel():
             sweep = BRepOffsetAPI_MakePipeShell(spine)
-            sweep.SetMode(False)  # corrected Frenet: no flips at inflections
+            if mode == "discrete":
+                sweep.SetDiscreteMode()
+            else:
+                sweep.SetMode(False)  # corrected Frenet: no flips at inflections
+            sweep.SetTolerance(SWEEP_TOL * radius, SWEEP_TOL * radius, 1e-2)
             sweep.Add(profile, False, False)
             sweep.Build()
             closed = sweep.IsDone() and sweep.MakeSolid()
     except Standard_Failure as exc:
-        raise CurveError(f"OpenCascade could not sweep the tube: {exc}") from None
+        return None, f"OpenCascade could not sweep the tube: {exc}"
     if not closed:
-        raise CurveError("OpenCascade could not sweep the tube into a solid")
+        return None, "OpenCascade could not sweep the tube into a solid"
     shape = sweep.Shape()
     if not BRepCheck_Analyzer(shape).IsValid():
-        raise CurveError("OpenCascade swept an invalid tube")
-    return shape
+        return None, "OpenCascade swept an invalid tube"
+    return shape, ""
+
+
+#: Samples per interval of a side face's parametrization, in each direction.
+_FACE_SAMPLES = 4
+#: Seeds per knot span of a curve for the nearest-point search, and most Newton steps after.
+_SEEDS, _NEWTON_STEPS = 16, 8
+
+
+def _tube_error(shape: Any, curves: Sequence[BSplineCurve], radius: float) -> tuple[float, float]:
+    """How far a swept tube is from the true one: ``(side, volume)``, the largest
+    ``|d - r| / r`` over sample points of its curved faces (``d`` their distance from
+    the nearest of ``curves``), and ``|V / (pi r^2 L) - 1|`` (a tube of radius below
+    the smallest radius of curvature has volume ``pi r^2 L`` exactly, by Pappus's
+    theorem for a moving normal disc).
+
+    The points are sampled ``_FACE_SAMPLES`` to each interval of the faces'
+    parametrizations (B-spline knot spans) in both directions and projected on the
+    curves with this project's evaluator: Newton's method on ``(C(t) - p) . C'(t) = 0``
+    from the nearest of ``_SEEDS`` points per knot span, clamped to the domain, so
+    that a point beyond an end is measured from the end. The volume is OCCT's
+    (``BRepGProp``, relative accuracy 1e-6)."""
+    from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.BRepGProp import BRepGProp
+    from OCP.GeomAbs import GeomAbs_CN, GeomAbs_Plane
+    from OCP.GProp import GProp_GProps
+    from OCP.TColStd import TColStd_Array1OfReal
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    def grid(count: int, fill: Any, low: float, high: float) -> NDArray[np.float64]:
+        bounds = TColStd_Array1OfReal(1, count + 1)
+        fill(bounds, GeomAbs_CN)
+        ends = np.array([bounds.Value(i) for i in range(1, count + 2)])
+        ends = np.clip(ends, low, high)
+        steps = np.linspace(0.0, 1.0, _FACE_SAMPLES + 1)
+        return np.unique(ends[:-1, None] + np.outer(np.diff(ends), steps))
+
+    points = []
+    faces = TopExp_Explorer(shape, TopAbs_FACE)
+    while faces.More():
+        surface = BRepAdaptor_Surface(TopoDS.Face_s(faces.Current()))
+        faces.Next()
+        if surface.GetType() == GeomAbs_Plane:  # an end cap: inside the tube
+            continue
+        us = grid(
+            surface.NbUIntervals(GeomAbs_CN),
+            surface.UIntervals,
+            surface.FirstUParameter(),
+            surface.LastUParameter(),
+        )
+        vs = grid(
+            surface.NbVIntervals(GeomAbs_CN),
+            surface.VIntervals,
+            surface.FirstVParameter(),
+            surface.LastVParameter(),
+        )
+        for u in us:
+            for v in vs:
+                points.append(surface.Value(float(u), float(v)).Coord())
+    if not points:
+        return float("inf"), float("inf")
+    p = np.array(points)
+    distance = np.min([_distances(c, p) for c in curves], axis=0)
+    side = float(np.max(np.abs(distance / radius - 1.0)))
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, props, 1e-6)
+    length = sum(_length(c) for c in curves)
+    volume = abs(props.Mass() / (np.pi * radius**2 * length) - 1.0)
+    return side, float(volume)
+
+
+def _spans(curve: BSplineCurve) -> NDArray[np.float64]:
+    """The distinct knots of ``curve`` inside (and at the ends of) its domain."""
+    low, high = curve.domain
+    knots = np.unique(np.asarray(curve.knots, dtype=float))
+    return knots[(knots >= low) & (knots <= high)]
+
+
+def _distances(curve: BSplineCurve, p: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Distances of the points ``p`` ((m, 3) float) from ``curve``: (m,) float."""
+    from .bspline import derivatives, evaluate
+
+    low, high = curve.domain
+    knots = _spans(curve)
+    seeds = np.unique(
+        knots[:-1, None] + np.outer(np.diff(knots), np.linspace(0.0, 1.0, _SEEDS + 1))
+    )
+    near = evaluate(curve, seeds)
+    gaps = np.linalg.norm(p[:, None, :] - near[None, :, :], axis=2)
+    best = np.min(gaps, axis=1)
+    t = seeds[np.argmin(gaps, axis=1)]
+    for _ in range(_NEWTON_STEPS):
+        c, d1, d2 = derivatives(curve, t, 2)
+        off = c - p
+        slope = np.einsum("ij,ij->i", d1, d1) + np.einsum("ij,ij->i", off, d2)
+        step = np.einsum("ij,ij->i", off, d1) / np.where(slope > 0, slope, np.inf)
+        t = np.clip(t - step, low, high)
+        if not np.max(np.abs(step)) > 1e-12 * (high - low):  # converged
+            break
+    # each is the distance to a point of the curve: the smaller, the nearer the truth
+    return np.minimum(best, np.linalg.norm(evaluate(curve, t) - p, axis=1))
+
+
+def _length(curve: BSplineCurve) -> float:
+    """Arc length of ``curve``: 16-point Gauss-Legendre quadrature of the speed per knot
+    span (the speed is smooth within a span)."""
+    from .bspline import derivatives
+
+    knots = _spans(curve)
+    x, w = np.polynomial.legendre.leggauss(16)
+    a, b = knots[:-1, None], knots[1:, None]
+    t = ((a + b) / 2 + (b - a) / 2 * x).ravel()
+    speed = np.linalg.norm(derivatives(curve, t, 1)[1], axis=1)
+    return float(np.sum(speed * np.outer((knots[1:] - knots[:-1]) / 2, w).ravel()))
 
 
 @guarded
