@@ -8,7 +8,12 @@ to mesh.
   the curve with OCCT's ``BRepOffsetAPI_MakePipeShell`` in *corrected Frenet* mode
   (``GeomFill_CorrectedFrenet``): a frame that follows the tangent with as little
   rotation as it can and does not flip or twist where the curvature vanishes, as
-  the plain Frenet frame does at inflections. The sweep is closed into a solid.
+  the plain Frenet frame does at inflections. The sweep is closed into a solid and
+  measured before it is handed back: its side's distance from the curve at sample
+  points and its volume against ``pi r^2 L``. Where the corrected-Frenet sweep
+  misses (on some high-degree rational spines by 15 % of the radius), the discrete
+  trihedron's (``GeomFill_DiscreteTrihedron``) replaces it; a tube off by more than
+  ``TUBE_TOL`` of the radius is refused, never handed back.
 * **Bertrand strip**: the ruled surface ``S(t, v) = (1 - v) alpha(t) + v beta(t)``
   between a curve and its mate (OCCT's ``GeomFill::Surface``), whose rulings at
   equal parameter are the common normals when the mate keeps the parameter
@@ -47,6 +52,9 @@ def tube(curve: BSplineCurve, radius: float) -> Any:
         guaranteed per-span bound of :func:`cadbertrand.bounds.curvature_reaches`,
         not by sampling: the tube would intersect itself), or a sweep OCCT cannot
         close.
+    KernelError
+        If every sweep OCCT makes strays from the radius by more than ``TUBE_TOL``
+        of it (side sampled, volume against ``pi r^2 L``; see :func:`_sweep_circle`).
     """
     start = _check_tube_radius(curve, radius)
     return _sweep_circle([curve], [to_occ_edge(curve)], start.point, start.tangent, radius)
@@ -66,6 +74,8 @@ def tube_along(curves: Sequence[BSplineCurve], radius: float) -> Any:
     CurveError
         As :func:`tube`, and where the tangent turns by more than
         ``JOIN_ANGLE_TOL`` at a join (the tube would kink there), naming the join.
+    KernelError
+        As :func:`tube`, the side measured from the nearest of the curves.
     """
     starts = [_check_tube_radius(c, radius) for c in curves]
     for i, (a, b) in enumerate(pairwise(curves)):
