@@ -228,13 +228,13 @@ def _tube_error(shape: Any, curves: Sequence[BSplineCurve], radius: float) -> tu
     from OCP.BRepGProp import BRepGProp
     from OCP.GeomAbs import GeomAbs_CN, GeomAbs_Plane
     from OCP.GProp import GProp_GProps
-    from OCP.TColStd import TColStd_Array1OfReal
     from OCP.TopAbs import TopAbs_FACE
     from OCP.TopExp import TopExp_Explorer
-    from OCP.TopoDS import TopoDS
+
+    from .ocp_compat import _downcast, array1_real
 
     def grid(count: int, fill: Any, low: float, high: float) -> NDArray[np.float64]:
-        bounds = TColStd_Array1OfReal(1, count + 1)
+        bounds = array1_real()(1, count + 1)
         fill(bounds, GeomAbs_CN)
         ends = np.array([bounds.Value(i) for i in range(1, count + 2)])
         ends = np.clip(ends, low, high)
@@ -244,7 +244,7 @@ def _tube_error(shape: Any, curves: Sequence[BSplineCurve], radius: float) -> tu
     points = []
     faces = TopExp_Explorer(shape, TopAbs_FACE)
     while faces.More():
-        surface = BRepAdaptor_Surface(TopoDS.Face_s(faces.Current()))
+        surface = BRepAdaptor_Surface(_downcast("Face", faces.Current()))  # OCP 7.9 and 8
         faces.Next()
         if surface.GetType() == GeomAbs_Plane:  # an end cap: inside the tube
             continue

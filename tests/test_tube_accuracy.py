@@ -34,10 +34,10 @@ from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt
 from OCP.GProp import GProp_GProps
 from OCP.TopAbs import TopAbs_FACE
 from OCP.TopExp import TopExp_Explorer
-from OCP.TopoDS import TopoDS
 
 import cadbertrand as cb
 from cadbertrand import shapes
+from cadbertrand.ocp_compat import _downcast
 from cadbertrand.shapes import TUBE_TOL
 
 
@@ -61,7 +61,7 @@ def side_distances(solid, edges) -> np.ndarray:
     out = []
     faces = TopExp_Explorer(solid.wrapped, TopAbs_FACE)
     while faces.More():
-        surface = BRepAdaptor_Surface(TopoDS.Face_s(faces.Current()))
+        surface = BRepAdaptor_Surface(_downcast("Face", faces.Current()))
         faces.Next()
         if surface.GetType() == GeomAbs_Plane:
             continue
