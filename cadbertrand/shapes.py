@@ -133,9 +133,11 @@ def _sweep_circle(
 
     The corrected-Frenet trihedron (``GeomFill_CorrectedFrenet``) comes first: it
     follows the tangent with as little rotation as it can and does not flip at
-    inflections. On some spines (high-degree rational B-splines) its rotation law
-    is wrong by far more than any tolerance -- the profile tilts out of the normal
-    plane, the side strays by 15 % of the radius -- so every sweep is measured
+    inflections. On some spines (high-degree rational B-splines) its sweep is wrong
+    by far more than any tolerance, tightening OCCT's tolerances or not (measured on
+    a degree-11 rational edge: the side 17 % inside and 45 % outside the radius, the
+    volume 5.6 % over ``pi r^2 L``; one random spline's solid came out inside out,
+    its volume negative), so every sweep is measured
     (:func:`_tube_error`) and a sweep off by more than ``TUBE_TOL`` of the radius
     is replaced by the discrete trihedron's (``GeomFill_DiscreteTrihedron``, also
     free of flips); if that misses too, the tube is refused.
