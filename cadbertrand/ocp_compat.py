@@ -19,6 +19,7 @@ __all__ = [
     "indexed_map_of_shape",
     "label_sequence",
     "topods_edge",
+    "topods_face",
     "topods_wire",
 ]
 
@@ -96,6 +97,11 @@ def _downcast(name: str, shape: Any) -> Any:
 def topods_edge(shape: Any) -> Any:
     """``TopoDS.Edge_s(shape)`` (OCP 7.9) or ``TopoDS.Edge(shape)`` (OCP 8)."""
     return _downcast("Edge", shape)
+
+
+def topods_face(shape: Any) -> Any:
+    """``TopoDS.Face_s(shape)`` (OCP 7.9) or ``TopoDS.Face(shape)`` (OCP 8)."""
+    return _downcast("Face", shape)
 
 
 def topods_wire(shape: Any) -> Any:

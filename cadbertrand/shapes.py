@@ -233,7 +233,7 @@ def _tube_error(shape: Any, curves: Sequence[BSplineCurve], radius: float) -> tu
     from OCP.TopAbs import TopAbs_FACE
     from OCP.TopExp import TopExp_Explorer
 
-    from .ocp_compat import _downcast, array1_real
+    from .ocp_compat import array1_real, topods_face
 
     def grid(count: int, fill: Any, low: float, high: float) -> NDArray[np.float64]:
         bounds = array1_real()(1, count + 1)
@@ -246,7 +246,7 @@ def _tube_error(shape: Any, curves: Sequence[BSplineCurve], radius: float) -> tu
     points = []
     faces = TopExp_Explorer(shape, TopAbs_FACE)
     while faces.More():
-        surface = BRepAdaptor_Surface(_downcast("Face", faces.Current()))  # OCP 7.9 and 8
+        surface = BRepAdaptor_Surface(topods_face(faces.Current()))  # OCP 7.9 and 8
         faces.Next()
         if surface.GetType() == GeomAbs_Plane:  # an end cap: inside the tube
             continue
