@@ -371,8 +371,9 @@ def classify(curve: Any, **kwargs: Any) -> Classification:
 def tube(curve: Any, radius: float, *, label: str = "tube", color: Any = None) -> Any:
     """A solid tube of ``radius`` around an edge or a wire, in the caller's world.
 
-    OCCT's corrected-Frenet pipe sweep (see :func:`cadbertrand.shapes.tube`), the
-    radius checked against the smallest radius of curvature. A ``BSplineCurve`` or
+    OCCT's pipe sweep, measured before it is returned (see
+    :func:`cadbertrand.shapes.tube`), the radius checked against the smallest radius
+    of curvature. A ``BSplineCurve`` or
     OCP input gives an OCP ``TopoDS_Solid``, build123d a ``Solid`` with ``label`` and
     ``color``, CadQuery a ``Solid``.
     """
