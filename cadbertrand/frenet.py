@@ -16,16 +16,17 @@ rounding along ``C'``.
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, local_derivatives
-from .checks import guarded, member, parameters, positive, require_curve
+from .checks import guarded, member, parameters, positive, require_curve, translate
 from .curve import BSplineCurve
-from .errors import DegenerateGeometryError
-from .pointwise import SMALL_QUERY, SMALL_QUERY_RATIONAL, frame_lists
+from .errors import CadBertrandError, DegenerateGeometryError
+from .pointwise import SMALL_QUERY, SMALL_QUERY_RATIONAL, frame_lists, in_domain
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
@@ -216,7 +217,7 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
     ``SMALL_QUERY`` parameters on Python floats (:mod:`cadbertrand.pointwise`)."""
     if u.size <= (SMALL_QUERY_RATIONAL if curve.is_rational else SMALL_QUERY):
         point, tangent, normal, binormal, kappa, tau, speed, valid, regular = frame_lists(
-            curve, u, curvature_rtol, DEFAULT_SPEED_RTOL
+            curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL
         )
         vecs = (
             np.array(v, dtype=np.float64).reshape(-1, 3) for v in (point, tangent, normal, binormal)
@@ -252,7 +253,6 @@ def _unwrap(frame: FrenetFrame) -> FrenetFrame:
     return FrenetFrame(*(getattr(frame, f)[0] for f in frame.__dataclass_fields__))
 
 
-@guarded
 def frenet(
     curve: BSplineCurve,
     t: ArrayLike,
@@ -282,6 +282,86 @@ def frenet(
     FrenetFrame
         Scalars for a scalar ``t``; ``(m, 3)`` / ``(m,)`` arrays otherwise.
     """
+    if (
+        type(curve) is BSplineCurve
+        and method is FrenetMethod.DERIVATIVES
+        and type(curvature_rtol) is float
+        and 0.0 < curvature_rtol < math.inf
+    ):
+        frame = _small_query(curve, t, curvature_rtol)
+        if frame is not None:
+            return frame
+    return _frenet(curve, t, method=method, curvature_rtol=curvature_rtol)
+
+
+_F64 = np.dtype(np.float64)
+_FIELDS = tuple(FrenetFrame.__dataclass_fields__)
+
+
+def _new_frame(*values: object) -> FrenetFrame:
+    """A FrenetFrame of ``values`` (in field order) without the frozen dataclass's
+    per-field ``object.__setattr__``: the same object, built for the one-point path."""
+    frame = object.__new__(FrenetFrame)
+    frame.__dict__.update(zip(_FIELDS, values, strict=True))
+    return frame
+
+
+def _readonly(value: list, dtype: type = np.float64) -> NDArray:
+    out = np.array(value, dtype=dtype)
+    out.flags.writeable = False
+    return out
+
+
+def _small_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> FrenetFrame | None:
+    """The small-query path without the general argument handling: a plain float (or
+    ``np.float64``) or a short flat float64 array, every parameter in the domain, on an
+    integral or rational curve (:mod:`cadbertrand.pointwise`). Anything else, including
+    every argument the checks would refuse, returns None and takes the general path."""
+    kind = type(t)
+    if kind is float or kind is np.float64:
+        u = [float(t)]  # type: ignore[arg-type]
+        scalar = True
+    elif (
+        kind is np.ndarray
+        and t.dtype is _F64  # type: ignore[attr-defined]
+        and t.ndim == 1  # type: ignore[attr-defined]
+        and 0 < t.size <= (SMALL_QUERY_RATIONAL if curve.weights is not None else SMALL_QUERY)  # type: ignore[attr-defined]
+    ):
+        u = t.tolist()  # type: ignore[attr-defined]
+        scalar = False
+    else:
+        return None
+    if not in_domain(curve, u):
+        return None
+    try:
+        cols = frame_lists(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL)
+    except CadBertrandError:
+        raise
+    except (Exception, RecursionError, MemoryError) as exc:
+        mapped = translate(exc)
+        if mapped is None:
+            raise
+        raise mapped from None
+    if scalar:
+        vecs = [_readonly(col[0]) for col in cols[:4]]
+        nums = [np.float64(col[0]) for col in cols[4:7]]
+        flags = [np.bool_(col[0]) for col in cols[7:]]
+        return _new_frame(np.float64(u[0]), *vecs, *nums, *flags)
+    vecs = [_readonly(col) for col in cols[:4]]
+    nums = [_readonly(col) for col in cols[4:7]]
+    flags = [_readonly(col, bool) for col in cols[7:]]
+    return _new_frame(_readonly(u), *vecs, *nums, *flags)
+
+
+@guarded
+def _frenet(
+    curve: BSplineCurve,
+    t: ArrayLike,
+    *,
+    method: FrenetMethod | str = FrenetMethod.DERIVATIVES,
+    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
+) -> FrenetFrame:
+    """:func:`frenet` with the general argument handling (every input)."""
     require_curve(curve)
     t = parameters(t)
     method = member(FrenetMethod, method, "method")
@@ -306,7 +386,7 @@ def _scalar_frame(
 ) -> FrenetFrame:
     """One parameter on the small-query path, built as the scalar-shaped frame directly
     (what ``_unwrap`` of the one-element frame gives, without building that first)."""
-    cols = frame_lists(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL)
+    cols = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
     vecs = []
     for col in cols[:4]:
         v = np.array(col[0], dtype=np.float64)

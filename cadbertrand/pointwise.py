@@ -15,14 +15,11 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 
-import numpy as np
-from numpy.typing import NDArray
-
 from .bspline import _span_table
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError
 
-__all__ = ["SMALL_QUERY", "SMALL_QUERY_RATIONAL", "frame_lists"]
+__all__ = ["SMALL_QUERY", "SMALL_QUERY_RATIONAL", "frame_lists", "in_domain"]
 
 #: Up to this many parameters :func:`cadbertrand.frenet` evaluates an integral curve
 #: per parameter on Python floats: the measured crossover with the vectorized path
@@ -50,18 +47,34 @@ class _Curve:
         self.knots = k.tolist()
         self.degree = d
         self.first, self.last = d, last
+        self.domain = curve.domain
         self.rational = curve.weights is not None
+        self.pexp = table.pexp
         self.spans: dict[int, tuple] = {}
 
-    def span(self, s: int) -> tuple:
-        row = self.spans.get(s)
+    def span(self, r: int) -> tuple:
+        """Span ``r``'s row: reference point, exponent, the local data (derivative control
+        points by derivative, or the local points and weights of a rational curve), and
+        the knots and knot differences of the basis recursion (constants of the span)."""
+        row = self.spans.get(r)
         if row is None:
-            t = self.table
+            t, kn, d = self.table, self.knots, self.degree
+            s = int(t.slot[r])
             if self.rational:
-                row = (t.ref[s].tolist(), int(t.expo[s]), t.loc[s].tolist(), t.w[s].tolist())
+                local = (t.loc[s].tolist(), t.w[s].tolist())
             else:
-                row = (t.ref[s].tolist(), int(t.expo[s]), t.dcp[s].tolist(), None)
-            self.spans[s] = row
+                # point and third derivative need only the coordinates, the first and
+                # second also the two bound columns
+                top = min(3, d)
+                local = tuple(
+                    [tuple(p) for p in t.dcp[s, k, : d - k + 1, : 5 if k in (1, 2) else 3].tolist()]
+                    for k in range(top + 1)
+                )
+            lk = [kn[r + 1 - j] for j in range(1, d + 1)]
+            rk = [kn[r + j] for j in range(1, d + 1)]
+            dens = [[kn[r + 1 + q] - kn[r + 1 - j + q] for q in range(j)] for j in range(d + 1)]
+            row = (t.ref[s].tolist(), int(t.expo[s]), local, lk, rk, dens)
+            self.spans[r] = row
         return row
 
 
@@ -73,41 +86,52 @@ def _lists(curve: BSplineCurve) -> _Curve:
     return data
 
 
-def _rows(kn: list[float], d: int, u: float, r: int, low: int) -> list[list[float]]:
-    """Non-zero basis functions of degrees ``low..d`` at ``u`` on span ``r`` (seed eq. 2.1)."""
-    left = [u - kn[r + 1 - j] for j in range(1, d + 1)]
-    right = [kn[r + j] - u for j in range(1, d + 1)]
-    row = [1.0]
-    rows = [row] if low == 0 else []
+def _rows(row: tuple, d: int, u: float, low: int) -> list[list[float]]:
+    """Non-zero basis functions of degrees ``low..d`` at ``u`` on the span of ``row``
+    (seed eq. 2.1; the span's knots and knot differences come with the row)."""
+    _, _, _, lk, rk, dens = row
+    left = [u - x for x in lk]  # left[j-1] = u - t_{r+1-j}
+    right = [x - u for x in rk]  # right[j-1] = t_{r+j} - u
+    prev = [1.0]
+    rows = [prev] if low == 0 else []
     for j in range(1, d + 1):
         new = []
+        push = new.append
         saved = 0.0
-        for s in range(j):
-            temp = row[s] / (kn[r + 1 + s] - kn[r + 1 - j + s])
-            new.append(right[s] * temp + saved)
-            saved = left[j - 1 - s] * temp
-        new.append(saved)
-        row = new
+        for rs, ls, x, den in zip(right, left[j - 1 :: -1], prev, dens[j]):
+            temp = x / den
+            push(rs * temp + saved)
+            saved = ls * temp
+        push(saved)
+        prev = new
         if j >= low:
-            rows.append(row)
+            rows.append(new)
     return rows
 
 
-def _integral(data: _Curve, u: float, r: int, s: int) -> tuple:
+def _integral(data: _Curve, u: float, r: int) -> tuple:
     d = data.degree
     top = min(3, d)
-    rows = _rows(data.knots, d, u, r, d - top)
-    ref, expo, dcp, _ = data.span(s)
+    row = data.span(r)
+    rows = _rows(row, d, u, d - top)
+    ref, expo, dcp = row[0], row[1], row[2]
     out = []
     for k in range(4):
         ax = ay = az = ap = aq = 0.0
-        if k <= top:
-            for b, p in zip(rows[top - k], dcp[k], strict=False):  # d - k + 1 basis values
-                ax += p[0] * b
-                ay += p[1] * b
-                az += p[2] * b
-                ap += p[3] * b
-                aq += p[4] * b
+        if k > top:
+            pass
+        elif k == 1 or k == 2:
+            for b, (px, py, pz, pp, pq) in zip(rows[top - k], dcp[k]):  # d - k + 1 values
+                ax += px * b
+                ay += py * b
+                az += pz * b
+                ap += pp * b
+                aq += pq * b
+        else:
+            for b, (px, py, pz) in zip(rows[top - k], dcp[k]):
+                ax += px * b
+                ay += py * b
+                az += pz * b
         out.append((ax, ay, az, ap, aq))
     c0, c1, c2, c3 = (v[:3] for v in out)
     dist = math.sqrt(c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2])
@@ -116,9 +140,11 @@ def _integral(data: _Curve, u: float, r: int, s: int) -> tuple:
     return ref, expo, c0, c1, c2, c3, m1, m2
 
 
-def _basis_derivatives(kn: list[float], d: int, u: float, r: int, pexp: int) -> list[list[float]]:
+def _basis_derivatives(
+    kn: list[float], row: tuple, d: int, u: float, r: int, pexp: int
+) -> list[list[float]]:
     top = min(3, d)
-    rows = _rows(kn, d, u, r, d - top)
+    rows = _rows(row, d, u, d - top)
     out = [rows[top]]
     last = len(kn) - 1
     for k in range(1, 4):
@@ -152,10 +178,11 @@ def _reduce(x: list[float], by: list[float], pivot: int) -> list[float]:
     return y
 
 
-def _rational(data: _Curve, u: float, r: int, s: int) -> tuple:
+def _rational(data: _Curve, u: float, r: int) -> tuple:
     d = data.degree
-    ref, expo, loc, w = data.span(s)
-    g = _basis_derivatives(data.knots, d, u, r, data.table.pexp)
+    row = data.span(r)
+    ref, expo, (loc, w) = row[0], row[1], row[2]
+    g = _basis_derivatives(data.knots, row, d, u, r, data.pexp)
     nw = [[gk[j] * w[j] for j in range(d + 1)] for gk in g]
     wsum = 0.0
     for x in nw[0]:
@@ -187,19 +214,26 @@ def _rational(data: _Curve, u: float, r: int, s: int) -> tuple:
     return ref, expo, p, sums[0], sums[1], sums[2], m1, m2
 
 
+def in_domain(curve: BSplineCurve, u: list[float]) -> bool:
+    """True when every float of ``u`` lies in ``curve.domain`` (False for NaN)."""
+    a, b = _lists(curve).domain
+    return all(a <= t <= b for t in u)
+
+
 def frame_lists(
-    curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float, speed_rtol: float
+    curve: BSplineCurve, u: list[float], curvature_rtol: float, speed_rtol: float
 ) -> tuple[list, ...]:
-    """Columns of the apparatus at checked ``u`` ((m,) float, few): point, tangent,
-    normal, binormal ((m, 3) lists), curvature, torsion, speed ((m,)), valid, regular."""
+    """Columns of the apparatus at checked ``u`` (a few floats in the domain): point,
+    tangent, normal, binormal ((m, 3) lists), curvature, torsion, speed ((m,)), valid,
+    regular."""
     data = _lists(curve)
-    kn, pexp = data.knots, data.table.pexp
+    kn, pexp = data.knots, data.pexp
+    first, last = data.first, data.last
+    fn = _rational if data.rational else _integral
     cols: tuple[list, ...] = tuple([] for _ in range(9))
-    for t in u.tolist():
-        r = min(max(bisect_right(kn, t) - 1, data.first), data.last)
-        s = int(data.table.slot[r])
-        fn = _rational if data.rational else _integral
-        ref, expo, c0, (x1, y1, z1), (x2, y2, z2), (x3, y3, z3), m1, m2 = fn(data, t, r, s)
+    for t in u:
+        r = min(max(bisect_right(kn, t) - 1, first), last)
+        ref, expo, c0, (x1, y1, z1), (x2, y2, z2), (x3, y3, z3), m1, m2 = fn(data, t, r)
         speed = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
         acc = math.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
         cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
