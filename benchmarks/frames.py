@@ -1,6 +1,7 @@
 """Frenet apparatus throughput: cadbertrand against two baselines, side by side.
 
-Run with ``make bench`` (or ``.venv/bin/python benchmarks/frames.py``).
+Run with ``make bench`` (or ``.venv/bin/python benchmarks/frames.py``; parameter
+counts given as arguments, e.g. ``frames.py 1 1000``, run only those sizes).
 
 Curves: build123d's ``Helix(pitch=5, height=20, radius=3)`` (degree 12, 90 poles)
 and a random cubic with 200 control points. Parameters evenly spaced over the
@@ -119,7 +120,7 @@ def memory(curve: BSplineCurve) -> None:
         print(f"| {n:,} | {peak / n:.0f} B | {current / n:.0f} B | {elapsed / n * 1e9:.0f} ns |")
 
 
-def main() -> None:
+def main(sizes: tuple[int, ...] = (1, 10, 1000, 10**5, 10**6), mem: bool = True) -> None:
     cases = {
         "helix (degree 12, 90 poles)": load_curve("example:helix"),
         "random cubic (200 poles)": random_cubic(),
@@ -134,7 +135,7 @@ def main() -> None:
         spl = BSpline(curve.knots, curve.control_points, curve.degree)
         geom = to_occ(curve)
         a, b = curve.domain
-        for n in (1, 10, 1000, 10**5, 10**6):
+        for n in sizes:
             u = np.linspace(a, b, n) if n > 1 else np.array([0.3 * a + 0.7 * b])
             sub = u[:: max(1, n // OCC_POINTS)][:OCC_POINTS]
             times: dict[str, list[float]] = {"ours": [], "scipy": [], "occ": []}
@@ -153,8 +154,14 @@ def main() -> None:
             else:
                 cells = f"{n / ours:,.0f}/s | {n / sci:,.0f}/s | {n / occ:,.0f}/s"
             print(f"| {name} | {n:,} | {cells} | {sci / ours:.2f}x | {occ / ours:.2f}x |")
-    memory(cases["helix (degree 12, 90 poles)"])
+    if mem:
+        memory(cases["helix (degree 12, 90 poles)"])
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    # optional: the parameter counts to run (e.g. ``1 1000``); the memory table then
+    # is left out
+    args = [int(float(a)) for a in sys.argv[1:]]
+    main(tuple(args), mem=False) if args else main()

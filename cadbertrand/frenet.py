@@ -216,15 +216,8 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
     chunks of ``_CHUNK`` parameters streamed into preallocated fields; up to
     ``SMALL_QUERY`` parameters on Python floats (:mod:`cadbertrand.pointwise`)."""
     if u.size <= (SMALL_QUERY_RATIONAL if curve.is_rational else SMALL_QUERY):
-        point, tangent, normal, binormal, kappa, tau, speed, valid, regular = frame_lists(
-            curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL
-        )
-        vecs = (
-            np.array(v, dtype=np.float64).reshape(-1, 3) for v in (point, tangent, normal, binormal)
-        )
-        nums = (np.array(v, dtype=np.float64) for v in (kappa, tau, speed))
-        flags = (np.array(v, dtype=bool) for v in (valid, regular))
-        return FrenetFrame(u, *vecs, *nums, *flags)
+        recs = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
+        return _frame_of_records(recs, u.tolist(), False)
     if u.size <= _CHUNK:
         return _frame_chunk(curve, u, curvature_rtol)
     m = u.size
@@ -334,7 +327,7 @@ def _small_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> Frene
     if not in_domain(curve, u):
         return None
     try:
-        cols = frame_lists(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL)
+        recs = frame_lists(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL)
     except CadBertrandError:
         raise
     except (Exception, RecursionError, MemoryError) as exc:
@@ -342,14 +335,34 @@ def _small_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> Frene
         if mapped is None:
             raise
         raise mapped from None
+    return _frame_of_records(recs, u, scalar)
+
+
+def _frame_of_records(recs: list[tuple], u: list[float], scalar: bool) -> FrenetFrame:
+    """The frame of :func:`cadbertrand.pointwise.frame_lists`' records: one read-only
+    buffer for the float fields (the vectors are views of it), one for the flags."""
     if scalar:
-        vecs = [_readonly(col[0]) for col in cols[:4]]
-        nums = [np.float64(col[0]) for col in cols[4:7]]
-        flags = [np.bool_(col[0]) for col in cols[7:]]
-        return _new_frame(np.float64(u[0]), *vecs, *nums, *flags)
-    vecs = [_readonly(col) for col in cols[:4]]
-    nums = [_readonly(col) for col in cols[4:7]]
-    flags = [_readonly(col, bool) for col in cols[7:]]
+        p, tg, nm, bn, kappa, tau, speed, valid, regular = recs[0]
+        buf = _readonly([*p, *tg, *nm, *bn])
+        return _new_frame(
+            np.float64(u[0]),
+            buf[0:3],
+            buf[3:6],
+            buf[6:9],
+            buf[9:12],
+            np.float64(kappa),
+            np.float64(tau),
+            np.float64(speed),
+            np.bool_(valid),
+            np.bool_(regular),
+        )
+    m = len(u)
+    cols = list(zip(*recs, strict=True))
+    flat = [x for col in cols[:4] for v in col for x in v]
+    buf = _readonly([*flat, *cols[4], *cols[5], *cols[6]])
+    vecs = list(buf[: 12 * m].reshape(4, m, 3))
+    nums = list(buf[12 * m :].reshape(3, m))
+    flags = list(_readonly([*cols[7], *cols[8]], bool).reshape(2, m))
     return _new_frame(_readonly(u), *vecs, *nums, *flags)
 
 
@@ -386,12 +399,5 @@ def _scalar_frame(
 ) -> FrenetFrame:
     """One parameter on the small-query path, built as the scalar-shaped frame directly
     (what ``_unwrap`` of the one-element frame gives, without building that first)."""
-    cols = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
-    vecs = []
-    for col in cols[:4]:
-        v = np.array(col[0], dtype=np.float64)
-        v.setflags(write=False)
-        vecs.append(v)
-    nums = (np.float64(col[0]) for col in cols[4:7])
-    flags = (np.bool_(col[0]) for col in cols[7:])
-    return FrenetFrame(np.float64(u[0]), *vecs, *nums, *flags)
+    recs = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
+    return _frame_of_records(recs, u.tolist(), True)

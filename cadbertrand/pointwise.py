@@ -31,6 +31,7 @@ SMALL_QUERY_RATIONAL = 8
 
 _U = 2.0**-53
 _NAN = float("nan")
+_NAN3 = (_NAN, _NAN, _NAN)
 
 
 class _Curve:
@@ -109,35 +110,45 @@ def _rows(row: tuple, d: int, u: float, low: int) -> list[list[float]]:
     return rows
 
 
+def _dot3(basis: list[float], points: list[tuple]) -> tuple[float, float, float]:
+    ax = ay = az = 0.0
+    for b, (px, py, pz) in zip(basis, points):
+        ax += px * b
+        ay += py * b
+        az += pz * b
+    return ax, ay, az
+
+
+def _dot5(basis: list[float], points: list[tuple]) -> tuple[float, ...]:
+    ax = ay = az = ap = aq = 0.0
+    for b, (px, py, pz, pp, pq) in zip(basis, points):
+        ax += px * b
+        ay += py * b
+        az += pz * b
+        ap += pp * b
+        aq += pq * b
+    return ax, ay, az, ap, aq
+
+
+_ZERO3 = (0.0, 0.0, 0.0)
+_ZERO5 = (0.0, 0.0, 0.0, 0.0, 0.0)
+
+
 def _integral(data: _Curve, u: float, r: int) -> tuple:
     d = data.degree
     top = min(3, d)
     row = data.span(r)
     rows = _rows(row, d, u, d - top)
-    ref, expo, dcp = row[0], row[1], row[2]
-    out = []
-    for k in range(4):
-        ax = ay = az = ap = aq = 0.0
-        if k > top:
-            pass
-        elif k == 1 or k == 2:
-            for b, (px, py, pz, pp, pq) in zip(rows[top - k], dcp[k]):  # d - k + 1 values
-                ax += px * b
-                ay += py * b
-                az += pz * b
-                ap += pp * b
-                aq += pq * b
-        else:
-            for b, (px, py, pz) in zip(rows[top - k], dcp[k]):
-                ax += px * b
-                ay += py * b
-                az += pz * b
-        out.append((ax, ay, az, ap, aq))
-    c0, c1, c2, c3 = (v[:3] for v in out)
+    dcp = row[2]
+    # the k-th derivative: the basis of degree d - k against d - k + 1 derivative points
+    c0 = _dot3(rows[top], dcp[0])
+    x1, y1, z1, p1, q1 = _dot5(rows[top - 1], dcp[1]) if top >= 1 else _ZERO5
+    x2, y2, z2, p2, q2 = _dot5(rows[top - 2], dcp[2]) if top >= 2 else _ZERO5
+    c3 = _dot3(rows[0], dcp[3]) if top >= 3 else _ZERO3
     dist = math.sqrt(c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2])
-    m1 = out[1][3] + dist * out[1][4]
-    m2 = out[2][3] + dist * out[2][4]
-    return ref, expo, c0, c1, c2, c3, m1, m2
+    m1 = p1 + dist * q1
+    m2 = p2 + dist * q2
+    return row[0], row[1], c0, (x1, y1, z1), (x2, y2, z2), c3, m1, m2
 
 
 def _basis_derivatives(
@@ -222,59 +233,57 @@ def in_domain(curve: BSplineCurve, u: list[float]) -> bool:
 
 def frame_lists(
     curve: BSplineCurve, u: list[float], curvature_rtol: float, speed_rtol: float
-) -> tuple[list, ...]:
-    """Columns of the apparatus at checked ``u`` (a few floats in the domain): point,
-    tangent, normal, binormal ((m, 3) lists), curvature, torsion, speed ((m,)), valid,
-    regular."""
+) -> list[tuple]:
+    """The apparatus at checked ``u`` (a few floats in the domain), one tuple per
+    parameter: point, tangent, normal, binormal (3-tuples), curvature, torsion, speed,
+    valid, regular."""
     data = _lists(curve)
     kn, pexp = data.knots, data.pexp
     first, last = data.first, data.last
     fn = _rational if data.rational else _integral
-    cols: tuple[list, ...] = tuple([] for _ in range(9))
+    ldexp, sqrt, isfinite = math.ldexp, math.sqrt, math.isfinite
+    out = []
     for t in u:
         r = min(max(bisect_right(kn, t) - 1, first), last)
         ref, expo, c0, (x1, y1, z1), (x2, y2, z2), (x3, y3, z3), m1, m2 = fn(data, t, r)
-        speed = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
-        acc = math.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
+        speed = sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+        acc = sqrt(x2 * x2 + y2 * y2 + z2 * z2)
         cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
         cn2 = cx * cx + cy * cy + cz * cz
-        cn = math.sqrt(cn2)
+        cn = sqrt(cn2)
         regular = speed > 0 and _U * m1 <= speed_rtol * speed
         valid = regular and cn > 0 and _U * (m2 * speed + acc * m1) <= curvature_rtol * cn
-        point = [ref[i] + math.ldexp(c0[i], expo) for i in range(3)]
-        nan3 = [_NAN, _NAN, _NAN]
-        tangent = nan3
-        normal = binormal = nan3
+        point = (
+            ref[0] + ldexp(c0[0], expo),
+            ref[1] + ldexp(c0[1], expo),
+            ref[2] + ldexp(c0[2], expo),
+        )
+        tangent = normal = binormal = _NAN3
         kappa = tau = _NAN
         try:
-            out_speed = math.ldexp(speed, expo - pexp)
+            out_speed = ldexp(speed, expo - pexp)
         except OverflowError:
             out_speed = math.inf
         if regular:
             tx, ty, tz = x1 / speed, y1 / speed, z1 / speed
-            tangent = [tx, ty, tz]
+            tangent = (tx, ty, tz)
             kappa = 0.0
             if valid:
                 bx, by, bz = cx / cn, cy / cn, cz / cn
-                binormal = [bx, by, bz]
-                normal = [by * tz - bz * ty, bz * tx - bx * tz, bx * ty - by * tx]
+                binormal = (bx, by, bz)
+                normal = (by * tz - bz * ty, bz * tx - bx * tz, bx * ty - by * tx)
                 try:
-                    kappa = math.ldexp(cn / (speed * speed * speed), -expo)
-                    tau = math.ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -expo)
+                    kappa = ldexp(cn / (speed * speed * speed), -expo)
+                    tau = ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -expo)
                 except OverflowError:
                     kappa = math.inf
-            bad = not math.isfinite(out_speed) or out_speed == 0
-            if valid and (not math.isfinite(kappa * tau) or kappa == 0):
+            bad = not isfinite(out_speed) or out_speed == 0
+            if valid and (not isfinite(kappa * tau) or kappa == 0):
                 bad = True
             if bad:
                 raise DegenerateGeometryError(
                     "the curve's size and parameter range are too far apart in magnitude: "
                     "its speed, curvature or torsion is not representable as a float"
                 )
-        for col, value in zip(
-            cols,
-            (point, tangent, normal, binormal, kappa, tau, out_speed, valid, regular),
-            strict=True,
-        ):
-            col.append(value)
-    return cols
+        out.append((point, tangent, normal, binormal, kappa, tau, out_speed, valid, regular))
+    return out
