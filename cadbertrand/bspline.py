@@ -150,6 +150,38 @@ def _basis_rows(
     return rows
 
 
+def _basis_rows_gathered(
+    table: _SpanTable,
+    knots: NDArray[np.float64],
+    degree: int,
+    u: NDArray[np.float64],
+    span: NDArray[np.intp],
+    slot: NDArray[np.intp],
+    low: int,
+) -> list[NDArray[np.float64]]:
+    """:func:`_basis_rows` for one span per parameter, with the knot differences taken
+    from the table (the same values, gathered instead of recomputed)."""
+    p = degree
+    idx = np.arange(1, p + 1)[:, None]
+    left = u - knots[span + 1 - idx]  # left[j-1] = u - t_{r+1-j}
+    right = knots[span + idx] - u  # right[j-1] = t_{r+j} - u
+    row = np.ones((1, u.size))
+    rows = [row] if low == 0 else []
+    for j in range(1, p + 1):
+        temp = row / table.dens[j].take(slot, axis=1)
+        new = np.empty((j + 1, u.size))
+        np.multiply(right[:1], temp[:1], out=new[:1])
+        np.multiply(left[:1], temp[-1:], out=new[j:])
+        if j > 1:
+            a = right[1:j] * temp[1:]
+            a += left[j - 1 : 0 : -1] * temp[:-1]
+            new[1:j] = a
+        row = new
+        if j >= low:
+            rows.append(row)
+    return rows
+
+
 #: Below this many parameters per span on average, evaluation gathers control
 #: points per parameter instead of looping over spans (which costs Python time
 #: per span).
@@ -239,6 +271,15 @@ class _SpanTable:
             self.dcp[:, q, : d + 1 - q] = new
             level = new
         self.order = order
+        # for gathering per parameter: the derivative control points with the span
+        # last ((order + 1, d + 1, cols, S)), and the knot differences of the basis
+        # recursion, ``dens[j][s]`` = t_{r+1+s} - t_{r+1-j+s} by span ((j, S))
+        self.dcp_by_span = np.ascontiguousarray(self.dcp.transpose(1, 2, 3, 0))
+        q = np.arange(d)
+        self.dens = [np.empty((0, spans.size))] + [
+            np.ascontiguousarray((k[spans[:, None] + 1 + q[:j]] - k[spans[:, None] + 1 - j + q[:j]]).T)
+            for j in range(1, d + 1)
+        ]
 
 
 def _span_table(curve: BSplineCurve, order: int) -> _SpanTable:
@@ -270,12 +311,15 @@ def _local_homogeneous(
     if u.size < _GROUP_MIN * np.unique(span).size:
         for c0 in range(0, u.size, _BLOCK):
             sl = slice(c0, c0 + _BLOCK)
-            rows = _basis_rows(curve.knots, d, u[sl], span[sl], d - top)
             s = slot[sl]
+            rows = _basis_rows_gathered(table, curve.knots, d, u[sl], span[sl], s, d - top)
             for k in range(top + 1):
-                basis, acc, dk = rows[top - k], out[k, :, sl], table.dcp[:, k]
+                # the bound columns (last two) serve the first and second derivatives
+                nc = cols if k in (1, 2) else cols - 2
+                basis, acc = rows[top - k], out[k, :nc, sl]
+                dk = table.dcp_by_span[k, : d - k + 1, :nc].take(s, axis=2)  # (d-k+1, nc, m)
                 for j in range(d - k + 1):
-                    acc += dk[s, j].T * basis[j]
+                    acc += dk[j] * basis[j]
         return out, slot, table
     perm = None
     if u.size > 1 and np.any(span[1:] < span[:-1]):

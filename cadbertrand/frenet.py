@@ -217,7 +217,9 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
     ``SMALL_QUERY`` parameters on Python floats (:mod:`cadbertrand.pointwise`)."""
     if u.size <= (SMALL_QUERY_RATIONAL if curve.is_rational else SMALL_QUERY):
         recs = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
-        return _frame_of_records(recs, u.tolist(), False)
+        small = _frame_of_records(recs, u.tolist(), False)
+        # writable fields, like the vectorized path's (callers may amend them)
+        return FrenetFrame(u, *(np.array(getattr(small, f)) for f in _FIELDS[1:]))
     if u.size <= _CHUNK:
         return _frame_chunk(curve, u, curvature_rtol)
     m = u.size
