@@ -40,6 +40,9 @@ __all__ = [
 # Parameters per block in the vectorized evaluators: keeps the (degree, block)
 # temporaries in cache and bounds memory for million-point queries.
 _BLOCK = 16384
+#: The same for the gathered path, whose (degree, columns, block) gathers must stay
+#: in cache.
+_GATHER_BLOCK = 2048
 
 
 @guarded
@@ -309,8 +312,8 @@ def _local_homogeneous(
     cols = table.dcp.shape[3]
     out = np.zeros((order + 1, cols, u.size))
     if u.size < _GROUP_MIN * np.unique(span).size:
-        for c0 in range(0, u.size, _BLOCK):
-            sl = slice(c0, c0 + _BLOCK)
+        for c0 in range(0, u.size, _GATHER_BLOCK):
+            sl = slice(c0, c0 + _GATHER_BLOCK)
             s = slot[sl]
             rows = _basis_rows_gathered(table, curve.knots, d, u[sl], span[sl], s, d - top)
             for k in range(top + 1):

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bspline import check_parameters, local_derivatives
+from . import compiled
 from .checks import guarded, member, parameters, positive, require_curve, translate
 from .curve import BSplineCurve
 from .errors import CadBertrandError, DegenerateGeometryError
@@ -220,6 +221,8 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
         small = _frame_of_records(recs, u.tolist(), False)
         # writable fields, like the vectorized path's (callers may amend them)
         return FrenetFrame(u, *(np.array(getattr(small, f)) for f in _FIELDS[1:]))
+    if u.size >= compiled.COMPILED_MIN and not curve.is_rational and compiled.available():
+        return _compiled_frame(curve, u, curvature_rtol)
     if u.size <= _CHUNK:
         return _frame_chunk(curve, u, curvature_rtol)
     m = u.size
@@ -233,6 +236,26 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
         for name in names:
             getattr(out, name)[lo : lo + _CHUNK] = getattr(part, name)
     return out
+
+
+def _compiled_frame(
+    curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float
+) -> FrenetFrame:
+    """A bulk query by the compiled kernel (:mod:`cadbertrand.compiled`), written
+    straight into the result's fields; the same checks as :func:`_assemble`."""
+    m = u.size
+    fields = [np.empty((m, 3)) for _ in range(4)] + [np.empty(m) for _ in range(3)]
+    fields += [np.empty(m, dtype=bool) for _ in range(2)]
+    compiled.frame_arrays(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL, fields)
+    frame = FrenetFrame(u, *fields)
+    kappa, torsion, speed, valid, regular = fields[4:]
+    finite = np.isfinite(speed[regular]).all() and np.isfinite(kappa[valid] * torsion[valid]).all()
+    if not finite or np.any(speed[regular] == 0) or np.any(kappa[valid] == 0):
+        raise DegenerateGeometryError(
+            "the curve's size and parameter range are too far apart in magnitude: its speed, "
+            "curvature or torsion is not representable as a float"
+        )
+    return frame
 
 
 def _freeze(frame: FrenetFrame) -> FrenetFrame:

@@ -1,0 +1,186 @@
+"""A compiled bulk kernel for the Frenet apparatus of integral curves (optional, numba).
+
+The per-parameter arithmetic of :mod:`cadbertrand.pointwise` (the span's basis
+functions by the Cox-de Boor recursion, seed eq. 2.1, against the span's derivative
+control points from the proof of seed Thm 3.1, then the frame assembled as in
+:mod:`cadbertrand.frenet`), compiled by numba with IEEE arithmetic (no fast-math, no
+contraction into fused multiply-adds): the same operations in the same order, so the
+results equal the small-query path and the vectorized path's gathered branch bit for
+bit (tests/test_compiled.py holds it to that).
+
+numba comes with the ``fast`` extra. It is imported, and the kernel compiled, only on
+the first query of at least :data:`COMPILED_MIN` parameters (compiling costs a
+second or two); without numba, or with :data:`ENABLED` False (the command line sets
+it), the numpy path runs.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .bspline import _span_table
+from .curve import BSplineCurve
+
+__all__ = ["COMPILED_MIN", "ENABLED", "available", "frame_arrays"]
+
+#: Fewest parameters for which :func:`cadbertrand.frenet` uses the compiled kernel.
+COMPILED_MIN = 20_000
+#: Whether the compiled kernel may be used at all (the command line turns it off: a
+#: one-off query would pay the compile time).
+ENABLED = True
+
+_kernel: Any = None
+_missing = False
+
+
+def available() -> bool:
+    """True when numba imports (it is then imported, and the kernel compiled lazily)."""
+    global _missing
+    if _missing or not ENABLED:
+        return False
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        _missing = True
+        return False
+    return True
+
+
+def _build() -> Any:
+    import math
+
+    import numba
+
+    @numba.njit(cache=False, nogil=True, error_model="numpy")
+    def kernel(u, kn, d, first, last, slot, ref, expo, dcp, pexp, crtol, srtol, point, tangent, normal, binormal, kappa, tau, speed_out, valid_out, regular_out):  # noqa: E501
+        unit = 2.0**-53
+        nan = math.nan
+        top = min(3, d)
+        low = d - top
+        left = np.empty(max(d, 1))
+        right = np.empty(max(d, 1))
+        prev = np.empty(d + 1)
+        new = np.empty(d + 1)
+        rows = np.zeros((top + 1, d + 1))
+        acc = np.zeros((4, 5))
+        nk = kn.size
+        for i in range(u.size):
+            t = u[i]
+            lo, hi = 0, nk  # bisect_right
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if t < kn[mid]:
+                    hi = mid
+                else:
+                    lo = mid + 1
+            r = min(max(lo - 1, first), last)
+            s = slot[r]
+            for j in range(1, d + 1):
+                left[j - 1] = t - kn[r + 1 - j]
+                right[j - 1] = kn[r + j] - t
+            prev[0] = 1.0
+            if low == 0:
+                rows[0, 0] = 1.0
+            for j in range(1, d + 1):
+                saved = 0.0
+                for q in range(j):
+                    temp = prev[q] / (kn[r + 1 + q] - kn[r + 1 - j + q])
+                    new[q] = right[q] * temp + saved
+                    saved = left[j - 1 - q] * temp
+                new[j] = saved
+                for q in range(j + 1):
+                    prev[q] = new[q]
+                if j >= low:
+                    for q in range(j + 1):
+                        rows[j - low, q] = new[q]
+            for k in range(4):
+                for c in range(5):
+                    acc[k, c] = 0.0
+                if k > top:
+                    continue
+                nc = 5 if (k == 1 or k == 2) else 3
+                for q in range(d - k + 1):
+                    b = rows[top - k, q]
+                    for c in range(nc):
+                        acc[k, c] += dcp[s, k, q, c] * b
+            x0, y0, z0 = acc[0, 0], acc[0, 1], acc[0, 2]
+            x1, y1, z1 = acc[1, 0], acc[1, 1], acc[1, 2]
+            x2, y2, z2 = acc[2, 0], acc[2, 1], acc[2, 2]
+            x3, y3, z3 = acc[3, 0], acc[3, 1], acc[3, 2]
+            dist = math.sqrt(x0 * x0 + y0 * y0 + z0 * z0)
+            m1 = acc[1, 3] + dist * acc[1, 4]
+            m2 = acc[2, 3] + dist * acc[2, 4]
+            e = expo[s]
+            speed = math.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
+            accn = math.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
+            cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
+            cn2 = cx * cx + cy * cy + cz * cz
+            cn = math.sqrt(cn2)
+            regular = speed > 0 and unit * m1 <= srtol * speed
+            valid = regular and cn > 0 and unit * (m2 * speed + accn * m1) <= crtol * cn
+            point[i, 0] = ref[s, 0] + math.ldexp(x0, e)
+            point[i, 1] = ref[s, 1] + math.ldexp(y0, e)
+            point[i, 2] = ref[s, 2] + math.ldexp(z0, e)
+            for c in range(3):
+                tangent[i, c] = nan
+                normal[i, c] = nan
+                binormal[i, c] = nan
+            kappa[i] = nan
+            tau[i] = nan
+            speed_out[i] = math.ldexp(speed, e - pexp)
+            if regular:
+                tx, ty, tz = x1 / speed, y1 / speed, z1 / speed
+                tangent[i, 0], tangent[i, 1], tangent[i, 2] = tx, ty, tz
+                kappa[i] = 0.0
+                if valid:
+                    bx, by, bz = cx / cn, cy / cn, cz / cn
+                    normal[i, 0] = by * tz - bz * ty
+                    normal[i, 1] = bz * tx - bx * tz
+                    normal[i, 2] = bx * ty - by * tx
+                    binormal[i, 0], binormal[i, 1], binormal[i, 2] = bx, by, bz
+                    kappa[i] = math.ldexp(cn / (speed * speed * speed), -e)
+                    tau[i] = math.ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -e)
+            valid_out[i] = valid
+            regular_out[i] = regular
+
+    return kernel
+
+
+def frame_arrays(
+    curve: BSplineCurve,
+    u: NDArray[np.float64],
+    curvature_rtol: float,
+    speed_rtol: float,
+    fields: list[NDArray[Any]],
+) -> None:
+    """The apparatus of an integral ``curve`` at checked ``u`` ((m,) float), written
+    into ``fields``: point, tangent, normal, binormal ((m, 3) float), curvature,
+    torsion, speed ((m,) float), valid, regular ((m,) bool), as
+    :func:`cadbertrand.pointwise.frame_lists` computes them (the caller checks for
+    values that are not representable). Call only when :func:`available`."""
+    global _kernel
+    if _kernel is None:
+        _kernel = _build()
+    table = _span_table(curve, 3)
+    k, d = curve.knots, curve.degree
+    last = k.size - d - 2
+    while k[last] == k[last + 1]:
+        last -= 1
+    _kernel(
+        np.ascontiguousarray(u),
+        k,
+        d,
+        d,
+        last,
+        table.slot,
+        table.ref,
+        table.expo.astype(np.int64),
+        table.dcp,
+        table.pexp,
+        curvature_rtol,
+        speed_rtol,
+        *fields,
+    )
