@@ -42,7 +42,7 @@ __all__ = [
 _BLOCK = 16384
 #: The same for the gathered path, whose (degree, columns, block) gathers must stay
 #: in cache.
-_GATHER_BLOCK = 2048
+_GATHER_BLOCK = 1024
 
 
 @guarded
