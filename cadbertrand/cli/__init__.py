@@ -17,6 +17,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .. import compiled
 from ..checks import translate
 from ..errors import CadBertrandError
 from ..outputs import interrupt
@@ -84,6 +85,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = build_parser()
     args = parser.parse_args(argv)
+    enabled, compiled.ENABLED = compiled.ENABLED, False  # no compile time for one query
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
@@ -97,6 +99,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:  # pragma: no cover - interactive only
         print("cadbertrand: interrupted", file=sys.stderr)
         return 130
+    finally:
+        compiled.ENABLED = enabled
 
 
 def _refuse(command: str, exc: BaseException) -> None:
