@@ -280,7 +280,9 @@ class _SpanTable:
         self.dcp_by_span = np.ascontiguousarray(self.dcp.transpose(1, 2, 3, 0))
         q = np.arange(d)
         self.dens = [np.empty((0, spans.size))] + [
-            np.ascontiguousarray((k[spans[:, None] + 1 + q[:j]] - k[spans[:, None] + 1 - j + q[:j]]).T)
+            np.ascontiguousarray(
+                (k[spans[:, None] + 1 + q[:j]] - k[spans[:, None] + 1 - j + q[:j]]).T
+            )
             for j in range(1, d + 1)
         ]
 

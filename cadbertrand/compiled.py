@@ -55,7 +55,29 @@ def _build() -> Any:
     import numba
 
     @numba.njit(cache=False, nogil=True, error_model="numpy")
-    def kernel(u, kn, d, first, last, slot, ref, expo, dcp, pexp, crtol, srtol, point, tangent, normal, binormal, kappa, tau, speed_out, valid_out, regular_out):  # noqa: E501
+    def kernel(
+        u,
+        kn,
+        d,
+        first,
+        last,
+        slot,
+        ref,
+        expo,
+        dcp,
+        pexp,
+        crtol,
+        srtol,
+        point,
+        tangent,
+        normal,
+        binormal,
+        kappa,
+        tau,
+        speed_out,
+        valid_out,
+        regular_out,
+    ):
         unit = 2.0**-53
         nan = math.nan
         top = min(3, d)

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .bspline import check_parameters, local_derivatives
 from . import compiled
+from .bspline import check_parameters, local_derivatives
 from .checks import guarded, member, parameters, positive, require_curve, translate
 from .curve import BSplineCurve
 from .errors import CadBertrandError, DegenerateGeometryError

@@ -99,7 +99,7 @@ def _rows(row: tuple, d: int, u: float, low: int) -> list[list[float]]:
         new = []
         push = new.append
         saved = 0.0
-        for rs, ls, x, den in zip(right, left[j - 1 :: -1], prev, dens[j]):
+        for rs, ls, x, den in zip(right, left[j - 1 :: -1], prev, dens[j], strict=False):
             temp = x / den
             push(rs * temp + saved)
             saved = ls * temp
@@ -112,7 +112,7 @@ def _rows(row: tuple, d: int, u: float, low: int) -> list[list[float]]:
 
 def _dot3(basis: list[float], points: list[tuple]) -> tuple[float, float, float]:
     ax = ay = az = 0.0
-    for b, (px, py, pz) in zip(basis, points):
+    for b, (px, py, pz) in zip(basis, points, strict=True):
         ax += px * b
         ay += py * b
         az += pz * b
@@ -121,7 +121,7 @@ def _dot3(basis: list[float], points: list[tuple]) -> tuple[float, float, float]
 
 def _dot5(basis: list[float], points: list[tuple]) -> tuple[float, ...]:
     ax = ay = az = ap = aq = 0.0
-    for b, (px, py, pz, pp, pq) in zip(basis, points):
+    for b, (px, py, pz, pp, pq) in zip(basis, points, strict=True):
         ax += px * b
         ay += py * b
         az += pz * b
