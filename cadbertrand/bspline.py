@@ -84,8 +84,10 @@ def find_spans(curve: BSplineCurve, u: NDArray[np.float64]) -> NDArray[np.intp]:
     last = k.size - d - 2  # index r of the last span [t_r, t_{r+1}) inside the domain
     while k[last] == k[last + 1]:
         last -= 1
-    r = np.searchsorted(k, u, side="right") - 1
-    return np.clip(r, d, last)
+    r = np.searchsorted(k, u, side="right")
+    r -= 1
+    np.maximum(r, d, out=r)
+    return np.minimum(r, last, out=r)
 
 
 def derivative_control_points(
@@ -165,9 +167,8 @@ def _basis_rows_gathered(
     """:func:`_basis_rows` for one span per parameter, with the knot differences taken
     from the table (the same values, gathered instead of recomputed)."""
     p = degree
-    idx = np.arange(1, p + 1)[:, None]
-    left = u - knots[span + 1 - idx]  # left[j-1] = u - t_{r+1-j}
-    right = knots[span + idx] - u  # right[j-1] = t_{r+j} - u
+    left = u - table.left_knots.take(slot, axis=1)  # left[j-1] = u - t_{r+1-j}
+    right = table.right_knots.take(slot, axis=1) - u  # right[j-1] = t_{r+j} - u
     row = np.ones((1, u.size))
     rows = [row] if low == 0 else []
     for j in range(1, p + 1):
@@ -278,6 +279,10 @@ class _SpanTable:
         # last ((order + 1, d + 1, cols, S)), and the knot differences of the basis
         # recursion, ``dens[j][s]`` = t_{r+1+s} - t_{r+1-j+s} by span ((j, S))
         self.dcp_by_span = np.ascontiguousarray(self.dcp.transpose(1, 2, 3, 0))
+        # the knots t_{r+1-j} and t_{r+j}, j = 1..d, of each span ((d, S))
+        j = np.arange(1, d + 1)[:, None]
+        self.left_knots = np.ascontiguousarray(k[spans[None, :] + 1 - j])
+        self.right_knots = np.ascontiguousarray(k[spans[None, :] + j])
         q = np.arange(d)
         self.dens = [np.empty((0, spans.size))] + [
             np.ascontiguousarray(
@@ -313,7 +318,10 @@ def _local_homogeneous(
     slot = table.slot[span]
     cols = table.dcp.shape[3]
     out = np.zeros((order + 1, cols, u.size))
-    if u.size < _GROUP_MIN * np.unique(span).size:
+    # spans in use: counted as runs (the unique spans of sorted parameters; more for
+    # unsorted ones, which the gathered path takes without sorting)
+    runs = int(np.count_nonzero(span[1:] != span[:-1])) + 1
+    if u.size < _GROUP_MIN * runs:
         for c0 in range(0, u.size, _GATHER_BLOCK):
             sl = slice(c0, c0 + _GATHER_BLOCK)
             s = slot[sl]
@@ -496,9 +504,8 @@ def local_derivatives(
     dim = 3
     a = h[:, :dim]
     p, q = h[:, -2], h[:, -1]
-    c = np.empty((order + 1, 3, u.size))
     if not rational:
-        c[:] = a
+        c = a  # a view of the homogeneous rows: nothing to divide
         c0 = a[0]
         d2 = c[2]
         d3 = c[3] if order >= 3 else np.zeros_like(c0)
@@ -506,6 +513,7 @@ def local_derivatives(
         m1 = p[1] + dist * q[1]
         m2 = p[2] + dist * q[2]
     else:
+        c = np.empty((order + 1, 3, u.size))
         w = h[:, dim]
         inv = 1.0 / w[0]
         c0 = a[0] * inv

@@ -43,6 +43,8 @@ DEFAULT_CURVATURE_RTOL = 1e-6
 DEFAULT_SPEED_RTOL = 1e-6
 #: Unit roundoff of float64.
 _U = 2.0**-53
+#: Row orders of a cross product on (3, m) rows: ``a x b = a[YZX] b[ZXY] - a[ZXY] b[YZX]``.
+_YZX, _ZXY = [1, 2, 0], [2, 0, 1]
 
 
 class FrenetMethod(enum.Enum):
@@ -127,23 +129,32 @@ def _assemble(
     where also ``u (m2 |C'| + |D2| m1) <= curvature_rtol |C' x D2|``.
     """
     (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = c1, d2, d3
+    m = x1.size
     speed = np.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
     acc = np.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
-    cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
+    # rows cx = y1 z2 - z1 y2, cy = z1 x2 - x1 z2, cz = x1 y2 - y1 x2
+    cross = c1[_YZX] * d2[_ZXY]
+    cross -= c1[_ZXY] * d2[_YZX]
+    cx, cy, cz = cross
     cn2 = cx * cx + cy * cy + cz * cz
     cn = np.sqrt(cn2)
     regular = (speed > 0) & (_U * m1 <= speed_rtol * speed)
     valid = regular & (cn > 0) & (_U * (m2 * speed + acc * m1) <= curvature_rtol * cn)
+    tangent, normal, binormal = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3))
+    tt, nt, bt = tangent.T, normal.T, binormal.T  # (3, m) views, written in place
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        tx, ty, tz = x1 / speed, y1 / speed, z1 / speed
-        bx, by, bz = cx / cn, cy / cn, cz / cn
+        np.divide(c1, speed, out=tt)
+        np.divide(cross, cn, out=bt)
         kappa = np.ldexp(cn / (speed * speed * speed), -expo)
         torsion = np.ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -expo)
         speed = np.ldexp(speed, expo - pexp)
-    tangent = np.stack([tx, ty, tz], axis=1)
-    binormal = np.stack([bx, by, bz], axis=1)
-    normal = np.stack([by * tz - bz * ty, bz * tx - bx * tz, bx * ty - by * tx], axis=1)
-    if not valid.all():
+    # N = B x T
+    np.multiply(bt[_YZX], tt[_ZXY], out=nt)
+    nt -= bt[_ZXY] * tt[_YZX]
+    if valid.all():
+        finite = np.isfinite(speed).all() and np.isfinite(kappa * torsion).all()
+        zero = (speed == 0).any() or (kappa == 0).any()
+    else:
         bad = ~valid
         normal[bad] = np.nan
         binormal[bad] = np.nan
@@ -151,8 +162,11 @@ def _assemble(
         kappa[bad & regular] = 0.0
         kappa[~regular] = np.nan
         tangent[~regular] = np.nan
-    finite = np.isfinite(speed[regular]).all() and np.isfinite(kappa[valid] * torsion[valid]).all()
-    if not finite or np.any(speed[regular] == 0) or np.any(kappa[valid] == 0):
+        finite = (
+            np.isfinite(speed[regular]).all() and np.isfinite(kappa[valid] * torsion[valid]).all()
+        )
+        zero = np.any(speed[regular] == 0) or np.any(kappa[valid] == 0)
+    if not finite or zero:
         raise DegenerateGeometryError(
             "the curve's size and parameter range are too far apart in magnitude: its speed, "
             "curvature or torsion is not representable as a float"
@@ -197,7 +211,7 @@ _CHUNK = 1 << 15
 
 def _frame_chunk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
     loc = local_derivatives(curve, u, 3, frame=True)
-    point = (loc.ref + np.ldexp(loc.c[0], loc.expo)).T
+    point = loc.ref.T + np.ldexp(loc.c[0], loc.expo).T  # (m, 3), C-ordered like ref.T
     return _assemble(
         u,
         np.ascontiguousarray(point),
