@@ -320,7 +320,7 @@ def frenet(
         and type(curvature_rtol) is float
         and 0.0 < curvature_rtol < math.inf
     ):
-        frame = _small_query(curve, t, curvature_rtol)
+        frame = _fast_query(curve, t, curvature_rtol)
         if frame is not None:
             return frame
     return _frenet(curve, t, method=method, curvature_rtol=curvature_rtol)
@@ -344,21 +344,24 @@ def _readonly(value: list, dtype: type = np.float64) -> NDArray:
     return out
 
 
-def _small_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> FrenetFrame | None:
-    """The small-query path without the general argument handling: a plain float (or
-    ``np.float64``) or a short flat float64 array, every parameter in the domain, on an
-    integral or rational curve (:mod:`cadbertrand.pointwise`). Anything else, including
+def _fast_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> FrenetFrame | None:
+    """:func:`frenet` without the general argument handling, for the common arguments:
+    a plain float (or ``np.float64``) or a flat float64 array, every parameter in the
+    domain. Up to ``SMALL_QUERY`` parameters on the small-query path
+    (:mod:`cadbertrand.pointwise`), more on the default path. Anything else, including
     every argument the checks would refuse, returns None and takes the general path."""
     kind = type(t)
     if kind is float or kind is np.float64:
         u = [float(t)]  # type: ignore[arg-type]
         scalar = True
-    elif (
-        kind is np.ndarray
-        and t.dtype is _F64  # type: ignore[attr-defined]
-        and t.ndim == 1  # type: ignore[attr-defined]
-        and 0 < t.size <= (SMALL_QUERY_RATIONAL if curve.weights is not None else SMALL_QUERY)  # type: ignore[attr-defined]
-    ):
+    elif kind is np.ndarray and t.dtype is _F64 and t.ndim == 1 and t.size:  # type: ignore[attr-defined]
+        small = SMALL_QUERY_RATIONAL if curve.weights is not None else SMALL_QUERY
+        if t.size > small:  # type: ignore[attr-defined]
+            a, b = curve.domain
+            # NaN and infinities fail these too, and go to the general path's message
+            if not (a <= t.min() and t.max() <= b):  # type: ignore[attr-defined]
+                return None
+            return _bulk(curve, t.copy(), curvature_rtol)  # type: ignore[attr-defined]
         u = t.tolist()  # type: ignore[attr-defined]
         scalar = False
     else:
@@ -403,6 +406,13 @@ def _frame_of_records(recs: list[tuple], u: list[float], scalar: bool) -> Frenet
     nums = list(buf[12 * m :].reshape(3, m))
     flags = list(_readonly([*cols[7], *cols[8]], bool).reshape(2, m))
     return _new_frame(_readonly(u), *vecs, *nums, *flags)
+
+
+@guarded
+def _bulk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
+    """A checked array of parameters in the domain (the frame owns ``u``) on the
+    default path."""
+    return _freeze(_frame(curve, u, curvature_rtol))
 
 
 @guarded
