@@ -276,9 +276,14 @@ class _SpanTable:
             level = new
         self.order = order
         # for gathering per parameter: the derivative control points with the span
-        # last ((order + 1, d + 1, cols, S)), and the knot differences of the basis
+        # last (entry k: (d + 1 - k, cols, S), without the bound columns if k is 0 or
+        # 3), and the knot differences of the basis
         # recursion, ``dens[j][s]`` = t_{r+1+s} - t_{r+1-j+s} by span ((j, S))
-        self.dcp_by_span = np.ascontiguousarray(self.dcp.transpose(1, 2, 3, 0))
+        by_span = self.dcp.transpose(1, 2, 3, 0)
+        self.dcp_by_span = [
+            np.ascontiguousarray(by_span[q, : d + 1 - q, : None if q in (1, 2) else -2])
+            for q in range(min(order, d) + 1)
+        ]
         # the knots t_{r+1-j} and t_{r+j}, j = 1..d, of each span ((d, S))
         j = np.arange(1, d + 1)[:, None]
         self.left_knots = np.ascontiguousarray(k[spans[None, :] + 1 - j])
@@ -330,7 +335,7 @@ def _local_homogeneous(
                 # the bound columns (last two) serve the first and second derivatives
                 nc = cols if k in (1, 2) else cols - 2
                 basis, acc = rows[top - k], out[k, :nc, sl]
-                dk = table.dcp_by_span[k, : d - k + 1, :nc].take(s, axis=2)  # (d-k+1, nc, m)
+                dk = table.dcp_by_span[k].take(s, axis=2)  # (d - k + 1, nc, m)
                 for j in range(d - k + 1):
                     acc += dk[j] * basis[j]
         return out, slot, table

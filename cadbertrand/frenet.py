@@ -128,15 +128,18 @@ def _assemble(
     speed by ``2**(expo - pexp)``). Regular where ``u m1 <= speed_rtol |C'|``; valid
     where also ``u (m2 |C'| + |D2| m1) <= curvature_rtol |C' x D2|``.
     """
-    (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = c1, d2, d3
-    m = x1.size
-    speed = np.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
-    acc = np.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
+    m = c1.shape[1]
+    # |C'| and |D2| together: (x x + y y) + z z, as the small-query path sums them
+    sq = np.square(np.array([c1, d2]))
+    norms = sq[:, 0] + sq[:, 1]
+    norms += sq[:, 2]
+    speed, acc = np.sqrt(norms, out=norms)
     # rows cx = y1 z2 - z1 y2, cy = z1 x2 - x1 z2, cz = x1 y2 - y1 x2
     cross = c1[_YZX] * d2[_ZXY]
     cross -= c1[_ZXY] * d2[_YZX]
-    cx, cy, cz = cross
-    cn2 = cx * cx + cy * cy + cz * cz
+    sq = cross * cross
+    cn2 = sq[0] + sq[1]
+    cn2 += sq[2]
     cn = np.sqrt(cn2)
     regular = (speed > 0) & (_U * m1 <= speed_rtol * speed)
     valid = regular & (cn > 0) & (_U * (m2 * speed + acc * m1) <= curvature_rtol * cn)
@@ -145,8 +148,12 @@ def _assemble(
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         np.divide(c1, speed, out=tt)
         np.divide(cross, cn, out=bt)
-        kappa = np.ldexp(cn / (speed * speed * speed), -expo)
-        torsion = np.ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -expo)
+        down = -expo
+        kappa = np.ldexp(cn / (speed * speed * speed), down)
+        sq = cross * d3
+        det = sq[0] + sq[1]
+        det += sq[2]
+        torsion = np.ldexp(det / cn2, down)
         speed = np.ldexp(speed, expo - pexp)
     # N = B x T
     np.multiply(bt[_YZX], tt[_ZXY], out=nt)
