@@ -167,12 +167,14 @@ def _basis_rows_gathered(
     """:func:`_basis_rows` for one span per parameter, with the knot differences taken
     from the table (the same values, gathered instead of recomputed)."""
     p = degree
-    left = u - table.left_knots.take(slot, axis=1)  # left[j-1] = u - t_{r+1-j}
-    right = table.right_knots.take(slot, axis=1) - u  # right[j-1] = t_{r+j} - u
+    kr = table.knot_rows.take(slot, axis=1)
+    left = u - kr[:p]  # left[j-1] = u - t_{r+1-j}
+    right = kr[p : 2 * p] - u  # right[j-1] = t_{r+j} - u
     row = np.ones((1, u.size))
     rows = [row] if low == 0 else []
     for j in range(1, p + 1):
-        temp = row / table.dens[j].take(slot, axis=1)
+        at = 2 * p + j * (j - 1) // 2
+        temp = row / kr[at : at + j]
         new = np.empty((j + 1, u.size))
         np.multiply(right[:1], temp[:1], out=new[:1])
         np.multiply(left[:1], temp[-1:], out=new[j:])
@@ -277,24 +279,23 @@ class _SpanTable:
         self.order = order
         # for gathering per parameter: the derivative control points with the span
         # last (entry k: (d + 1 - k, cols, S), without the bound columns if k is 0 or
-        # 3), and the knot differences of the basis
-        # recursion, ``dens[j][s]`` = t_{r+1+s} - t_{r+1-j+s} by span ((j, S))
+        # 3)
         by_span = self.dcp.transpose(1, 2, 3, 0)
         self.dcp_by_span = [
             np.ascontiguousarray(by_span[q, : d + 1 - q, : None if q in (1, 2) else -2])
             for q in range(min(order, d) + 1)
         ]
-        # the knots t_{r+1-j} and t_{r+j}, j = 1..d, of each span ((d, S))
+        # one table gathered once per block: the knots t_{r+1-j} (rows 0..d-1) and
+        # t_{r+j} (rows d..2d-1), j = 1..d, then the knot differences of level j
+        # (rows ``2d + j (j - 1) / 2 + s``), t_{r+1+s} - t_{r+1-j+s}, of each span
         j = np.arange(1, d + 1)[:, None]
-        self.left_knots = np.ascontiguousarray(k[spans[None, :] + 1 - j])
-        self.right_knots = np.ascontiguousarray(k[spans[None, :] + j])
         q = np.arange(d)
-        self.dens = [np.empty((0, spans.size))] + [
-            np.ascontiguousarray(
-                (k[spans[:, None] + 1 + q[:j]] - k[spans[:, None] + 1 - j + q[:j]]).T
-            )
-            for j in range(1, d + 1)
+        parts = [k[spans[None, :] + 1 - j], k[spans[None, :] + j]]
+        parts += [
+            (k[spans[:, None] + 1 + q[:i]] - k[spans[:, None] + 1 - i + q[:i]]).T
+            for i in range(1, d + 1)
         ]
+        self.knot_rows = np.ascontiguousarray(np.concatenate(parts, axis=0))
 
 
 def _span_table(curve: BSplineCurve, order: int) -> _SpanTable:
