@@ -281,10 +281,11 @@ class _SpanTable:
         # last (entry k: (d + 1 - k, cols, S), without the bound columns if k is 0 or
         # 3)
         by_span = self.dcp.transpose(1, 2, 3, 0)
-        self.dcp_by_span = [
-            np.ascontiguousarray(by_span[q, : d + 1 - q, : None if q in (1, 2) else -2])
-            for q in range(min(order, d) + 1)
-        ]
+        blocks = [by_span[q, : d + 1 - q, : None if q in (1, 2) else -2] for q in range(top + 1)]
+        self.dcp_shapes = [b.shape[:2] for b in blocks]
+        self.dcp_by_span = np.ascontiguousarray(
+            np.concatenate([b.reshape(-1, spans.size) for b in blocks], axis=0)
+        )
         # one table gathered once per block: the knots t_{r+1-j} (rows 0..d-1) and
         # t_{r+j} (rows d..2d-1), j = 1..d, then the knot differences of level j
         # (rows ``2d + j (j - 1) / 2 + s``), t_{r+1+s} - t_{r+1-j+s}, of each span
@@ -332,12 +333,15 @@ def _local_homogeneous(
             sl = slice(c0, c0 + _GATHER_BLOCK)
             s = slot[sl]
             rows = _basis_rows_gathered(table, curve.knots, d, u[sl], span[sl], s, d - top)
+            gathered = table.dcp_by_span.take(s, axis=1)
+            at = 0
             for k in range(top + 1):
                 # the bound columns (last two) serve the first and second derivatives
-                nc = cols if k in (1, 2) else cols - 2
+                nj, nc = table.dcp_shapes[k]
+                dk = gathered[at : at + nj * nc].reshape(nj, nc, -1)  # (d - k + 1, nc, m)
+                at += nj * nc
                 basis, acc = rows[top - k], out[k, :nc, sl]
-                dk = table.dcp_by_span[k].take(s, axis=2)  # (d - k + 1, nc, m)
-                for j in range(d - k + 1):
+                for j in range(nj):
                     acc += dk[j] * basis[j]
         return out, slot, table
     perm = None
