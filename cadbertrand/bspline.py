@@ -277,9 +277,9 @@ class _SpanTable:
             self.dcp[:, q, : d + 1 - q] = new
             level = new
         self.order = order
-        # for gathering per parameter: the derivative control points with the span
-        # last (entry k: (d + 1 - k, cols, S), without the bound columns if k is 0 or
-        # 3)
+        # for gathering per parameter: the derivative control points of each k as
+        # rows of one table ((sum_k (d + 1 - k) cols_k, S), no bound columns for k = 0
+        # or 3), the span last
         by_span = self.dcp.transpose(1, 2, 3, 0)
         blocks = [by_span[q, : d + 1 - q, : None if q in (1, 2) else -2] for q in range(top + 1)]
         self.dcp_shapes = [b.shape[:2] for b in blocks]
