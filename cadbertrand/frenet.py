@@ -321,6 +321,8 @@ def frenet(
     FrenetFrame
         Scalars for a scalar ``t``; ``(m, 3)`` / ``(m,)`` arrays otherwise.
     """
+    # the common arguments skip the general checks (what they would refuse goes there);
+    # failures past the checks become the project's errors on both routes
     if (
         type(curve) is BSplineCurve
         and method is FrenetMethod.DERIVATIVES
