@@ -27,7 +27,7 @@ from .bspline import check_parameters, local_derivatives
 from .checks import guarded, member, parameters, positive, require_curve, translate
 from .curve import BSplineCurve
 from .errors import CadBertrandError, DegenerateGeometryError
-from .pointwise import SMALL_QUERY, SMALL_QUERY_RATIONAL, frame_lists, in_domain
+from .pointwise import frame_lists, in_domain, small_query_limit
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
@@ -236,8 +236,9 @@ def _frame_chunk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: fl
 def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
     """The default path: local derivatives (:func:`local_derivatives`) assembled, in
     chunks of ``_CHUNK`` parameters streamed into preallocated fields; up to
-    ``SMALL_QUERY`` parameters on Python floats (:mod:`cadbertrand.pointwise`)."""
-    if u.size <= (SMALL_QUERY_RATIONAL if curve.is_rational else SMALL_QUERY):
+    :func:`~cadbertrand.pointwise.small_query_limit` parameters on Python floats
+    (:mod:`cadbertrand.pointwise`)."""
+    if u.size <= small_query_limit(curve):
         recs = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
         small = _frame_of_records(recs, u.tolist(), False)
         # writable fields, like the vectorized path's (callers may amend them)
@@ -356,16 +357,16 @@ def _readonly(value: list, dtype: type = np.float64) -> NDArray:
 def _fast_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> FrenetFrame | None:
     """:func:`frenet` without the general argument handling, for the common arguments:
     a plain float (or ``np.float64``) or a flat float64 array, every parameter in the
-    domain. Up to ``SMALL_QUERY`` parameters on the small-query path
-    (:mod:`cadbertrand.pointwise`), more on the default path. Anything else, including
-    every argument the checks would refuse, returns None and takes the general path."""
+    domain. Up to :func:`~cadbertrand.pointwise.small_query_limit` parameters on the
+    small-query path (:mod:`cadbertrand.pointwise`), more on the default path. Anything
+    else, including every argument the checks would refuse, returns None and takes the
+    general path."""
     kind = type(t)
     if kind is float or kind is np.float64:
         u = [float(t)]  # type: ignore[arg-type]
         scalar = True
     elif kind is np.ndarray and t.dtype is _F64 and t.ndim == 1 and t.size:  # type: ignore[attr-defined]
-        small = SMALL_QUERY_RATIONAL if curve.weights is not None else SMALL_QUERY
-        if t.size > small:  # type: ignore[attr-defined]
+        if t.size > small_query_limit(curve):  # type: ignore[attr-defined]
             a, b = curve.domain
             # NaN and infinities fail these too, and go to the general path's message
             if not (a <= t.min() and t.max() <= b):  # type: ignore[attr-defined]

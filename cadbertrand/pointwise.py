@@ -6,8 +6,7 @@ numpy's per-call overhead: at one parameter numpy spends most of its time dispat
 some hundreds of calls on one-element arrays. The operations are the same and in the
 same order, so the results equal the vectorized path's to a few ulps (the vectorized
 path may sum a span's products in another order). :func:`cadbertrand.frenet` takes
-this path by itself up to ``SMALL_QUERY`` parameters (``SMALL_QUERY_RATIONAL``
-for rational curves).
+this path by itself up to :func:`small_query_limit` parameters.
 """
 
 from __future__ import annotations
@@ -19,15 +18,33 @@ from .bspline import _span_table
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError
 
-__all__ = ["SMALL_QUERY", "SMALL_QUERY_RATIONAL", "frame_lists", "in_domain"]
+__all__ = [
+    "SMALL_QUERY",
+    "SMALL_QUERY_HIGH_DEGREE",
+    "SMALL_QUERY_RATIONAL",
+    "frame_lists",
+    "in_domain",
+    "small_query_limit",
+]
 
 #: Up to this many parameters :func:`cadbertrand.frenet` evaluates an integral curve
-#: per parameter on Python floats: the measured crossover with the vectorized path
-#: (helix, degree 12: 224 against 334 us at 8 parameters, 437 against 359 us at 16;
-#: 200-pole cubic: 108/170 us at 8, 193/162 us at 16).
+#: of degree up to 5 per parameter on Python floats: the measured crossover with the
+#: vectorized path (200-pole cubic: 112 against 123 us at 10 parameters, 128 against
+#: 123 us at 12).
 SMALL_QUERY = 12
-#: The same for rational curves (rational cubic: 324 against 315 us at 8 parameters).
+#: The same for integral curves of higher degree (the degree-12 helix: 214 against
+#: 207 us at 8 parameters, 258 against 214 us at 10).
+SMALL_QUERY_HIGH_DEGREE = 8
+#: The same for rational curves (a rational cubic of 40 poles: 235 against 296 us at
+#: 6 parameters, 303 against 294 us at 8).
 SMALL_QUERY_RATIONAL = 8
+
+
+def small_query_limit(curve: BSplineCurve) -> int:
+    """The most parameters :func:`cadbertrand.frenet` evaluates on this path."""
+    if curve.weights is not None:
+        return SMALL_QUERY_RATIONAL
+    return SMALL_QUERY if curve.degree <= 5 else SMALL_QUERY_HIGH_DEGREE
 
 _U = 2.0**-53
 _NAN = float("nan")
