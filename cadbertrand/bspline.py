@@ -41,6 +41,9 @@ __all__ = [
 # Parameters per block in the vectorized evaluators: keeps the (degree, block)
 # temporaries in cache and bounds memory for million-point queries.
 _BLOCK = 16384
+#: The same for the gathered path, whose (degree, columns, block) gathers must stay
+#: in cache.
+_GATHER_BLOCK = 1024
 
 
 @guarded
@@ -82,8 +85,10 @@ def find_spans(curve: BSplineCurve, u: NDArray[np.float64]) -> NDArray[np.intp]:
     last = k.size - d - 2  # index r of the last span [t_r, t_{r+1}) inside the domain
     while k[last] == k[last + 1]:
         last -= 1
-    r = np.searchsorted(k, u, side="right") - 1
-    return np.clip(r, d, last)
+    r = np.searchsorted(k, u, side="right")
+    r -= 1
+    np.maximum(r, d, out=r)
+    return np.minimum(r, last, out=r)
 
 
 def derivative_control_points(
@@ -145,6 +150,39 @@ def _basis_rows(
         np.multiply(ll[-1:], temp[-1:], out=new[j:])
         if j > 1:
             np.add(rr[1:] * temp[1:], ll[:-1] * temp[:-1], out=new[1:j])
+        row = new
+        if j >= low:
+            rows.append(row)
+    return rows
+
+
+def _basis_rows_gathered(
+    table: _SpanTable,
+    knots: NDArray[np.float64],
+    degree: int,
+    u: NDArray[np.float64],
+    span: NDArray[np.intp],
+    slot: NDArray[np.intp],
+    low: int,
+) -> list[NDArray[np.float64]]:
+    """:func:`_basis_rows` for one span per parameter, with the knot differences taken
+    from the table (the same values, gathered instead of recomputed)."""
+    p = degree
+    kr = table.knot_rows.take(slot, axis=1)
+    left = u - kr[:p]  # left[j-1] = u - t_{r+1-j}
+    right = kr[p : 2 * p] - u  # right[j-1] = t_{r+j} - u
+    row = np.ones((1, u.size))
+    rows = [row] if low == 0 else []
+    for j in range(1, p + 1):
+        at = 2 * p + j * (j - 1) // 2
+        temp = row / kr[at : at + j]
+        new = np.empty((j + 1, u.size))
+        np.multiply(right[:1], temp[:1], out=new[:1])
+        np.multiply(left[:1], temp[-1:], out=new[j:])
+        if j > 1:
+            a = right[1:j] * temp[1:]
+            a += left[j - 1 : 0 : -1] * temp[:-1]
+            new[1:j] = a
         row = new
         if j >= low:
             rows.append(row)
@@ -240,6 +278,26 @@ class _SpanTable:
             self.dcp[:, q, : d + 1 - q] = new
             level = new
         self.order = order
+        # for gathering per parameter: the derivative control points of each k as
+        # rows of one table ((sum_k (d + 1 - k) cols_k, S), no bound columns for k = 0
+        # or 3), the span last
+        by_span = self.dcp.transpose(1, 2, 3, 0)
+        blocks = [by_span[q, : d + 1 - q, : None if q in (1, 2) else -2] for q in range(top + 1)]
+        self.dcp_shapes = [b.shape[:2] for b in blocks]
+        self.dcp_by_span = np.ascontiguousarray(
+            np.concatenate([b.reshape(-1, spans.size) for b in blocks], axis=0)
+        )
+        # one table gathered once per block: the knots t_{r+1-j} (rows 0..d-1) and
+        # t_{r+j} (rows d..2d-1), j = 1..d, then the knot differences of level j
+        # (rows ``2d + j (j - 1) / 2 + s``), t_{r+1+s} - t_{r+1-j+s}, of each span
+        j = np.arange(1, d + 1)[:, None]
+        q = np.arange(d)
+        parts = [k[spans[None, :] + 1 - j], k[spans[None, :] + j]]
+        parts += [
+            (k[spans[:, None] + 1 + q[:i]] - k[spans[:, None] + 1 - i + q[:i]]).T
+            for i in range(1, d + 1)
+        ]
+        self.knot_rows = np.ascontiguousarray(np.concatenate(parts, axis=0))
 
 
 def _span_table(curve: BSplineCurve, order: int) -> _SpanTable:
@@ -268,15 +326,24 @@ def _local_homogeneous(
     slot = table.slot[span]
     cols = table.dcp.shape[3]
     out = np.zeros((order + 1, cols, u.size))
-    if u.size < _GROUP_MIN * np.unique(span).size:
-        for c0 in range(0, u.size, _BLOCK):
-            sl = slice(c0, c0 + _BLOCK)
-            rows = _basis_rows(curve.knots, d, u[sl], span[sl], d - top)
+    # spans in use: counted as runs (the unique spans of sorted parameters; more for
+    # unsorted ones, which the gathered path takes without sorting)
+    runs = int(np.count_nonzero(span[1:] != span[:-1])) + 1
+    if u.size < _GROUP_MIN * runs:
+        for c0 in range(0, u.size, _GATHER_BLOCK):
+            sl = slice(c0, c0 + _GATHER_BLOCK)
             s = slot[sl]
+            rows = _basis_rows_gathered(table, curve.knots, d, u[sl], span[sl], s, d - top)
+            gathered = table.dcp_by_span.take(s, axis=1)
+            at = 0
             for k in range(top + 1):
-                basis, acc, dk = rows[top - k], out[k, :, sl], table.dcp[:, k]
-                for j in range(d - k + 1):
-                    acc += dk[s, j].T * basis[j]
+                # the bound columns (last two) serve the first and second derivatives
+                nj, nc = table.dcp_shapes[k]
+                dk = gathered[at : at + nj * nc].reshape(nj, nc, -1)  # (d - k + 1, nc, m)
+                at += nj * nc
+                basis, acc = rows[top - k], out[k, :nc, sl]
+                for j in range(nj):
+                    acc += dk[j] * basis[j]
         return out, slot, table
     perm = None
     if u.size > 1 and np.any(span[1:] < span[:-1]):
@@ -448,9 +515,8 @@ def local_derivatives(
     dim = 3
     a = h[:, :dim]
     p, q = h[:, -2], h[:, -1]
-    c = np.empty((order + 1, 3, u.size))
     if not rational:
-        c[:] = a
+        c = a  # a view of the homogeneous rows: nothing to divide
         c0 = a[0]
         d2 = c[2]
         d3 = c[3] if order >= 3 else np.zeros_like(c0)
@@ -458,6 +524,7 @@ def local_derivatives(
         m1 = p[1] + dist * q[1]
         m2 = p[2] + dist * q[2]
     else:
+        c = np.empty((order + 1, 3, u.size))
         w = h[:, dim]
         inv = 1.0 / w[0]
         c0 = a[0] * inv

@@ -16,16 +16,18 @@ rounding along ``C'``.
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import compiled
 from .bspline import check_parameters, local_derivatives
-from .checks import guarded, member, parameters, positive, require_curve
+from .checks import guarded, member, parameters, positive, require_curve, translate
 from .curve import BSplineCurve
-from .errors import DegenerateGeometryError
-from .pointwise import SMALL_QUERY, SMALL_QUERY_RATIONAL, frame_lists
+from .errors import CadBertrandError, DegenerateGeometryError
+from .pointwise import frame_lists, in_domain, small_query_limit
 
 __all__ = ["FrenetFrame", "FrenetMethod", "frame_from_components", "frenet"]
 
@@ -41,6 +43,8 @@ DEFAULT_CURVATURE_RTOL = 1e-6
 DEFAULT_SPEED_RTOL = 1e-6
 #: Unit roundoff of float64.
 _U = 2.0**-53
+#: Row orders of a cross product on (3, m) rows: ``a x b = a[YZX] b[ZXY] - a[ZXY] b[YZX]``.
+_YZX, _ZXY = [1, 2, 0], [2, 0, 1]
 
 
 class FrenetMethod(enum.Enum):
@@ -124,24 +128,40 @@ def _assemble(
     speed by ``2**(expo - pexp)``). Regular where ``u m1 <= speed_rtol |C'|``; valid
     where also ``u (m2 |C'| + |D2| m1) <= curvature_rtol |C' x D2|``.
     """
-    (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = c1, d2, d3
-    speed = np.sqrt(x1 * x1 + y1 * y1 + z1 * z1)
-    acc = np.sqrt(x2 * x2 + y2 * y2 + z2 * z2)
-    cx, cy, cz = y1 * z2 - z1 * y2, z1 * x2 - x1 * z2, x1 * y2 - y1 * x2
-    cn2 = cx * cx + cy * cy + cz * cz
+    m = c1.shape[1]
+    # |C'| and |D2| together: (x x + y y) + z z, as the small-query path sums them
+    sq = np.square(np.array([c1, d2]))
+    norms = sq[:, 0] + sq[:, 1]
+    norms += sq[:, 2]
+    speed, acc = np.sqrt(norms, out=norms)
+    # rows cx = y1 z2 - z1 y2, cy = z1 x2 - x1 z2, cz = x1 y2 - y1 x2
+    cross = c1[_YZX] * d2[_ZXY]
+    cross -= c1[_ZXY] * d2[_YZX]
+    sq = cross * cross
+    cn2 = sq[0] + sq[1]
+    cn2 += sq[2]
     cn = np.sqrt(cn2)
     regular = (speed > 0) & (_U * m1 <= speed_rtol * speed)
     valid = regular & (cn > 0) & (_U * (m2 * speed + acc * m1) <= curvature_rtol * cn)
+    tangent, normal, binormal = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3))
+    tt, nt, bt = tangent.T, normal.T, binormal.T  # (3, m) views, written in place
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        tx, ty, tz = x1 / speed, y1 / speed, z1 / speed
-        bx, by, bz = cx / cn, cy / cn, cz / cn
-        kappa = np.ldexp(cn / (speed * speed * speed), -expo)
-        torsion = np.ldexp((cx * x3 + cy * y3 + cz * z3) / cn2, -expo)
+        np.divide(c1, speed, out=tt)
+        np.divide(cross, cn, out=bt)
+        down = -expo
+        kappa = np.ldexp(cn / (speed * speed * speed), down)
+        sq = cross * d3
+        det = sq[0] + sq[1]
+        det += sq[2]
+        torsion = np.ldexp(det / cn2, down)
         speed = np.ldexp(speed, expo - pexp)
-    tangent = np.stack([tx, ty, tz], axis=1)
-    binormal = np.stack([bx, by, bz], axis=1)
-    normal = np.stack([by * tz - bz * ty, bz * tx - bx * tz, bx * ty - by * tx], axis=1)
-    if not valid.all():
+    # N = B x T
+    np.multiply(bt[_YZX], tt[_ZXY], out=nt)
+    nt -= bt[_ZXY] * tt[_YZX]
+    if valid.all():
+        finite = np.isfinite(speed).all() and np.isfinite(kappa * torsion).all()
+        zero = (speed == 0).any() or (kappa == 0).any()
+    else:
         bad = ~valid
         normal[bad] = np.nan
         binormal[bad] = np.nan
@@ -149,8 +169,11 @@ def _assemble(
         kappa[bad & regular] = 0.0
         kappa[~regular] = np.nan
         tangent[~regular] = np.nan
-    finite = np.isfinite(speed[regular]).all() and np.isfinite(kappa[valid] * torsion[valid]).all()
-    if not finite or np.any(speed[regular] == 0) or np.any(kappa[valid] == 0):
+        finite = (
+            np.isfinite(speed[regular]).all() and np.isfinite(kappa[valid] * torsion[valid]).all()
+        )
+        zero = np.any(speed[regular] == 0) or np.any(kappa[valid] == 0)
+    if not finite or zero:
         raise DegenerateGeometryError(
             "the curve's size and parameter range are too far apart in magnitude: its speed, "
             "curvature or torsion is not representable as a float"
@@ -195,7 +218,7 @@ _CHUNK = 1 << 15
 
 def _frame_chunk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
     loc = local_derivatives(curve, u, 3, frame=True)
-    point = (loc.ref + np.ldexp(loc.c[0], loc.expo)).T
+    point = loc.ref.T + np.ldexp(loc.c[0], loc.expo).T  # (m, 3), C-ordered like ref.T
     return _assemble(
         u,
         np.ascontiguousarray(point),
@@ -213,17 +236,15 @@ def _frame_chunk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: fl
 def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
     """The default path: local derivatives (:func:`local_derivatives`) assembled, in
     chunks of ``_CHUNK`` parameters streamed into preallocated fields; up to
-    ``SMALL_QUERY`` parameters on Python floats (:mod:`cadbertrand.pointwise`)."""
-    if u.size <= (SMALL_QUERY_RATIONAL if curve.is_rational else SMALL_QUERY):
-        point, tangent, normal, binormal, kappa, tau, speed, valid, regular = frame_lists(
-            curve, u, curvature_rtol, DEFAULT_SPEED_RTOL
-        )
-        vecs = (
-            np.array(v, dtype=np.float64).reshape(-1, 3) for v in (point, tangent, normal, binormal)
-        )
-        nums = (np.array(v, dtype=np.float64) for v in (kappa, tau, speed))
-        flags = (np.array(v, dtype=bool) for v in (valid, regular))
-        return FrenetFrame(u, *vecs, *nums, *flags)
+    :func:`~cadbertrand.pointwise.small_query_limit` parameters on Python floats
+    (:mod:`cadbertrand.pointwise`)."""
+    if u.size <= small_query_limit(curve):
+        recs = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
+        small = _frame_of_records(recs, u.tolist(), False)
+        # writable fields, like the vectorized path's (callers may amend them)
+        return FrenetFrame(u, *(np.array(getattr(small, f)) for f in _FIELDS[1:]))
+    if u.size >= compiled.COMPILED_MIN and not curve.is_rational and compiled.available():
+        return _compiled_frame(curve, u, curvature_rtol)
     if u.size <= _CHUNK:
         return _frame_chunk(curve, u, curvature_rtol)
     m = u.size
@@ -239,6 +260,26 @@ def _frame(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -
     return out
 
 
+def _compiled_frame(
+    curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float
+) -> FrenetFrame:
+    """A bulk query by the compiled kernel (:mod:`cadbertrand.compiled`), written
+    straight into the result's fields; the same checks as :func:`_assemble`."""
+    m = u.size
+    fields = [np.empty((m, 3)) for _ in range(4)] + [np.empty(m) for _ in range(3)]
+    fields += [np.empty(m, dtype=bool) for _ in range(2)]
+    compiled.frame_arrays(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL, fields)
+    frame = FrenetFrame(u, *fields)
+    kappa, torsion, speed, valid, regular = fields[4:]
+    finite = np.isfinite(speed[regular]).all() and np.isfinite(kappa[valid] * torsion[valid]).all()
+    if not finite or np.any(speed[regular] == 0) or np.any(kappa[valid] == 0):
+        raise DegenerateGeometryError(
+            "the curve's size and parameter range are too far apart in magnitude: its speed, "
+            "curvature or torsion is not representable as a float"
+        )
+    return frame
+
+
 def _freeze(frame: FrenetFrame) -> FrenetFrame:
     """Make the frame's arrays read-only: the result is a value, like the curve."""
     for name in frame.__dataclass_fields__:
@@ -252,7 +293,6 @@ def _unwrap(frame: FrenetFrame) -> FrenetFrame:
     return FrenetFrame(*(getattr(frame, f)[0] for f in frame.__dataclass_fields__))
 
 
-@guarded
 def frenet(
     curve: BSplineCurve,
     t: ArrayLike,
@@ -282,6 +322,118 @@ def frenet(
     FrenetFrame
         Scalars for a scalar ``t``; ``(m, 3)`` / ``(m,)`` arrays otherwise.
     """
+    # the common arguments skip the general checks (what they would refuse goes there);
+    # failures past the checks become the project's errors on both routes
+    if (
+        type(curve) is BSplineCurve
+        and method is FrenetMethod.DERIVATIVES
+        and type(curvature_rtol) is float
+        and 0.0 < curvature_rtol < math.inf
+    ):
+        frame = _fast_query(curve, t, curvature_rtol)
+        if frame is not None:
+            return frame
+    return _frenet(curve, t, method=method, curvature_rtol=curvature_rtol)
+
+
+_F64 = np.dtype(np.float64)
+_FIELDS = tuple(FrenetFrame.__dataclass_fields__)
+
+
+def _new_frame(*values: object) -> FrenetFrame:
+    """A FrenetFrame of ``values`` (in field order) without the frozen dataclass's
+    per-field ``object.__setattr__``: the same object, built for the one-point path."""
+    frame = object.__new__(FrenetFrame)
+    frame.__dict__.update(zip(_FIELDS, values, strict=True))
+    return frame
+
+
+def _readonly(value: list, dtype: type = np.float64) -> NDArray:
+    out = np.array(value, dtype=dtype)
+    out.flags.writeable = False
+    return out
+
+
+def _fast_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> FrenetFrame | None:
+    """:func:`frenet` without the general argument handling, for the common arguments:
+    a plain float (or ``np.float64``) or a flat float64 array, every parameter in the
+    domain. Up to :func:`~cadbertrand.pointwise.small_query_limit` parameters on the
+    small-query path (:mod:`cadbertrand.pointwise`), more on the default path. Anything
+    else, including every argument the checks would refuse, returns None and takes the
+    general path."""
+    kind = type(t)
+    if kind is float or kind is np.float64:
+        u = [float(t)]  # type: ignore[arg-type]
+        scalar = True
+    elif kind is np.ndarray and t.dtype is _F64 and t.ndim == 1 and t.size:  # type: ignore[attr-defined]
+        if t.size > small_query_limit(curve):  # type: ignore[attr-defined]
+            a, b = curve.domain
+            # NaN and infinities fail these too, and go to the general path's message
+            if not (a <= t.min() and t.max() <= b):  # type: ignore[attr-defined]
+                return None
+            return _bulk(curve, t.copy(), curvature_rtol)  # type: ignore[attr-defined]
+        u = t.tolist()  # type: ignore[attr-defined]
+        scalar = False
+    else:
+        return None
+    if not in_domain(curve, u):
+        return None
+    try:
+        recs = frame_lists(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL)
+    except CadBertrandError:
+        raise
+    except (Exception, RecursionError, MemoryError) as exc:
+        mapped = translate(exc)
+        if mapped is None:
+            raise
+        raise mapped from None
+    return _frame_of_records(recs, u, scalar)
+
+
+def _frame_of_records(recs: list[tuple], u: list[float], scalar: bool) -> FrenetFrame:
+    """The frame of :func:`cadbertrand.pointwise.frame_lists`' records: one read-only
+    buffer for the float fields (the vectors are views of it), one for the flags."""
+    if scalar:
+        p, tg, nm, bn, kappa, tau, speed, valid, regular = recs[0]
+        buf = _readonly([*p, *tg, *nm, *bn])
+        return _new_frame(
+            np.float64(u[0]),
+            buf[0:3],
+            buf[3:6],
+            buf[6:9],
+            buf[9:12],
+            np.float64(kappa),
+            np.float64(tau),
+            np.float64(speed),
+            np.bool_(valid),
+            np.bool_(regular),
+        )
+    m = len(u)
+    cols = list(zip(*recs, strict=True))
+    flat = [x for col in cols[:4] for v in col for x in v]
+    buf = _readonly([*flat, *cols[4], *cols[5], *cols[6]])
+    vecs = list(buf[: 12 * m].reshape(4, m, 3))
+    nums = list(buf[12 * m :].reshape(3, m))
+    flags = list(_readonly([*cols[7], *cols[8]], bool).reshape(2, m))
+    return _new_frame(_readonly(u), *vecs, *nums, *flags)
+
+
+@guarded
+def _bulk(curve: BSplineCurve, u: NDArray[np.float64], curvature_rtol: float) -> FrenetFrame:
+    """A checked array of parameters in the domain (the frame owns ``u``) on the
+    default path."""
+    return _freeze(_frame(curve, u, curvature_rtol))
+
+
+@guarded
+def _frenet(
+    curve: BSplineCurve,
+    t: ArrayLike,
+    *,
+    method: FrenetMethod | str = FrenetMethod.DERIVATIVES,
+    curvature_rtol: float = DEFAULT_CURVATURE_RTOL,
+) -> FrenetFrame:
+    """:func:`frenet` with the general argument handling (every input)."""
     require_curve(curve)
     t = parameters(t)
     method = member(FrenetMethod, method, "method")
@@ -306,12 +458,5 @@ def _scalar_frame(
 ) -> FrenetFrame:
     """One parameter on the small-query path, built as the scalar-shaped frame directly
     (what ``_unwrap`` of the one-element frame gives, without building that first)."""
-    cols = frame_lists(curve, u, curvature_rtol, DEFAULT_SPEED_RTOL)
-    vecs = []
-    for col in cols[:4]:
-        v = np.array(col[0], dtype=np.float64)
-        v.setflags(write=False)
-        vecs.append(v)
-    nums = (np.float64(col[0]) for col in cols[4:7])
-    flags = (np.bool_(col[0]) for col in cols[7:])
-    return FrenetFrame(np.float64(u[0]), *vecs, *nums, *flags)
+    recs = frame_lists(curve, u.tolist(), curvature_rtol, DEFAULT_SPEED_RTOL)
+    return _frame_of_records(recs, u.tolist(), True)
