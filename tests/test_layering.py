@@ -31,6 +31,7 @@ CORE = [
     "pieces",
     "combs",
     "pointwise",
+    "compiled",
     "checks",
 ]
 # modules that may reach the kernel, and only through a lazy import
