@@ -380,18 +380,6 @@ def _require_continuous_normal(
         )
 
 
-def _number(name: str, value: object, positive: bool = False) -> float:
-    """``value`` as a finite float (and > 0 if ``positive``), else a ParameterError."""
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        x = float("nan")
-    if not np.isfinite(x) or (positive and x <= 0):
-        kind = "a positive number" if positive else "a finite number"
-        raise ParameterError(f"{name} must be {kind}, got {value!r}")
-    return x
-
-
 def _mate_knots(curve: BSplineCurve, degree: int) -> NDArray[np.float64]:
     """Clamped knots for the mate: the curve's breakpoints, each with the multiplicity
     that lets the mate be as smooth as ``alpha + lambda N`` is there (two orders less
@@ -551,24 +539,24 @@ def bertrand_mate(
     require_curve(curve)
     max_refinements = count(max_refinements, "max_refinements", 0, 64)
     check_per_span = count(check_per_span, "check_per_span", 2, 100_000)
-    require_magnitude(curve, MAX_COORDINATE, "the mate", distance=number(distance, "distance"))
-    size = max(curve.scale, abs(number(distance, "distance")))
+    distance = number(distance, "distance")
+    tol = positive(tol, "tol")
+    require_magnitude(curve, MAX_COORDINATE, "the mate", distance=distance)
+    size = max(curve.scale, abs(distance))
     span = max(curve.scale, np.finfo(float).tiny)
-    if angle_tol is None and not np.isfinite(100.0 * positive(tol, "tol") / span):
-        raise ParameterError(
-            f"tol {tol:g} is too large for a curve of size {curve.scale:.3g}: the default "
-            "angle tolerance (100 tol / size) overflows"
-        )
-    if positive(tol, "tol") < 64 * np.finfo(float).eps * size:
+    if angle_tol is None:
+        angle_tol = 100.0 * tol / span
+        if not np.isfinite(angle_tol):
+            raise ParameterError(
+                f"tol {tol:g} is too large for a curve of size {curve.scale:.3g}: the "
+                "default angle tolerance (100 tol / size) overflows"
+            )
+    angle_tol = positive(angle_tol, "angle_tol")
+    if tol < 64 * np.finfo(float).eps * size:
         raise ParameterError(
             f"tol {tol:g} is below what float64 resolves at the size of the curve and the "
             f"distance ({size:.3g}): at least {64 * np.finfo(float).eps * size:.2g}"
         )
-    distance = _number("distance", distance)
-    tol = _number("tol", tol, positive=True)
-    if angle_tol is None:
-        angle_tol = 100.0 * tol / max(curve.scale, np.finfo(float).tiny)
-    angle_tol = _number("angle_tol", angle_tol, positive=True)
     if curve.degree < 2:
         raise DegenerateGeometryError("a degree-1 curve has no principal normal")
     check_t = _report_samples(curve, check_per_span)
