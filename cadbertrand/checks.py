@@ -20,7 +20,7 @@ import numbers
 import threading
 from collections.abc import Callable, Sequence
 from itertools import chain
-from typing import Any, ParamSpec, TypeVar
+from typing import Any, NoReturn, ParamSpec, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -50,6 +50,7 @@ __all__ = [
     "require_kernel_degree",
     "require_magnitude",
     "require_real_array",
+    "reraise",
     "translate",
 ]
 
@@ -210,6 +211,15 @@ def translate(exc: BaseException) -> CadBertrandError | None:
     return None
 
 
+def reraise(exc: BaseException) -> NoReturn:
+    """Raise ``exc`` as the project's error (see :func:`translate`), or as it is when no
+    project error fits it."""
+    mapped = translate(exc)
+    if mapped is None:
+        raise exc
+    raise mapped from None
+
+
 def guarded(func: Callable[_P, _R]) -> Callable[_P, _R]:
     """Wrap a public function: failures beyond the argument checks become the project's
     errors (see :func:`translate`), and numpy's floating-point warnings stay quiet in
@@ -228,10 +238,7 @@ def guarded(func: Callable[_P, _R]) -> Callable[_P, _R]:
         except CadBertrandError:
             raise
         except (Exception, RecursionError, MemoryError) as exc:
-            mapped = translate(exc)
-            if mapped is None:
-                raise
-            raise mapped from None
+            reraise(exc)
         finally:
             _depth.n -= 1
 

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import compiled
 from .bspline import check_parameters, local_derivatives
-from .checks import guarded, member, parameters, positive, require_curve, translate
+from .checks import guarded, member, parameters, positive, require_curve, reraise
 from .curve import BSplineCurve
 from .errors import CadBertrandError, DegenerateGeometryError
 from .pointwise import frame_lists, in_domain, small_query_limit
@@ -383,10 +383,7 @@ def _fast_query(curve: BSplineCurve, t: object, curvature_rtol: float) -> Frenet
     except CadBertrandError:
         raise
     except (Exception, RecursionError, MemoryError) as exc:
-        mapped = translate(exc)
-        if mapped is None:
-            raise
-        raise mapped from None
+        reraise(exc)
     return _frame_of_records(recs, u, scalar)
 
 
