@@ -435,7 +435,6 @@ def _frenet(
     t = parameters(t)
     method = member(FrenetMethod, method, "method")
     curvature_rtol = positive(curvature_rtol, "curvature_rtol")
-    method = FrenetMethod(method)
     scalar = np.ndim(t) == 0
     u = check_parameters(curve, t).copy()  # the frame owns (and freezes) its t
     if method is FrenetMethod.CLOSED_FORM:
