@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from .bspline import evaluate
 from .checks import MAX_COORDINATE, count, guarded, positive, require_curve, require_magnitude
 from .curve import BSplineCurve
-from .errors import DegenerateGeometryError, ParameterError
+from .errors import DegenerateGeometryError
 from .frenet import frenet
 from .mate import check_samples, line_angles
 
@@ -159,10 +159,6 @@ def check_pair(
     angle_tol = positive(angle_tol, "angle_tol")
     require_magnitude(a, MAX_COORDINATE, "check_pair")
     require_magnitude(b, MAX_COORDINATE, "check_pair")
-    if not (np.isfinite(tol) and tol > 0):
-        raise ParameterError(f"tol must be a positive number, got {tol!r}")
-    if samples < 2:
-        raise ParameterError(f"samples must be at least 2, got {samples}")
     ta = np.linspace(*a.domain, samples)
     fa = frenet(a, ta)
     keep = np.flatnonzero(fa.valid)
