@@ -1,12 +1,11 @@
 """A compiled bulk kernel for the Frenet apparatus of integral curves (optional, numba).
 
-The per-parameter arithmetic of :mod:`cadbertrand.pointwise` (the span's basis
-functions by the Cox-de Boor recursion, seed eq. 2.1, against the span's derivative
-control points from the proof of seed Thm 3.1, then the frame assembled as in
-:mod:`cadbertrand.frenet`), compiled by numba with IEEE arithmetic (no fast-math, no
-contraction into fused multiply-adds): the same operations in the same order, so the
-results equal the small-query path and the vectorized path's gathered branch bit for
-bit (tests/test_compiled.py holds it to that).
+The per-parameter arithmetic of the vectorized path's gathered branch (the span's
+basis functions by the Cox-de Boor recursion, seed eq. 2.1, against the span's
+derivative control points from the proof of seed Thm 3.1, then the frame assembled as
+in :mod:`cadbertrand.frenet`), compiled by numba with IEEE arithmetic (no fast-math,
+no contraction into fused multiply-adds): the same operations in the same order, so
+the results equal that branch bit for bit (tests/test_compiled.py holds it to that).
 
 numba comes with the ``fast`` extra. It is imported, and the kernel compiled, only on
 the first query of at least :data:`COMPILED_MIN` parameters (compiling costs a
@@ -181,7 +180,7 @@ def frame_arrays(
     """The apparatus of an integral ``curve`` at checked ``u`` ((m,) float), written
     into ``fields``: point, tangent, normal, binormal ((m, 3) float), curvature,
     torsion, speed ((m,) float), valid, regular ((m,) bool), as
-    :func:`cadbertrand.pointwise.frame_lists` computes them (the caller checks for
+    :func:`cadbertrand.pointwise.frame_lists` gives them (the caller checks for
     values that are not representable). Call only when :func:`available`."""
     global _kernel
     if _kernel is None:

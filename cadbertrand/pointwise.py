@@ -1,20 +1,35 @@
 """The Frenet apparatus at a handful of parameters, on Python floats.
 
-The same mathematics as the vectorized path (:func:`cadbertrand.bspline.local_derivatives`
-and the frame assembly of :mod:`cadbertrand.frenet`), computed per parameter without
+The same derivatives as the vectorized path (:func:`cadbertrand.bspline.local_derivatives`)
+and the same frame assembly (:mod:`cadbertrand.frenet`), computed per parameter without
 numpy's per-call overhead: at one parameter numpy spends most of its time dispatching
-some hundreds of calls on one-element arrays. The operations are the same and in the
-same order, so the results equal the vectorized path's to a few ulps (the vectorized
-path may sum a span's products in another order). :func:`cadbertrand.frenet` takes
-this path by itself up to :func:`small_query_limit` parameters.
+some hundreds of calls on one-element arrays. :func:`cadbertrand.frenet` takes this
+path by itself up to :func:`small_query_limit` parameters.
+
+Integral curves are evaluated in Bernstein form: on first use each span's derivative
+control points (proof of seed Thm 3.1) are converted, once, to the Bezier coefficients
+of the span (a block of spans at a time, :func:`_bezier_block`), and a parameter then
+costs one Horner sum per derivative, of ``sum_i C(n, i) b_i s^i (1-s)^(n-i)`` in
+``x = s / (1 - s)`` (or ``(1 - s) / s`` past the middle of the span, so that ``x <= 1``
+and the sum is as stable as the basis-function sum of the vectorized path: its rounding
+is bounded by some ``n`` ulps of ``sum_i |b_i| B_i(s)``). The Cox-de Boor triangle of
+degree 12 alone cost more than that whole sum. The results equal the vectorized path's
+to rounding (tests/test_pointwise.py holds them to 1e4 ulps, tests/test_reference.py
+to the 60-digit reference). Rational curves keep the basis-function recursion.
 """
 
 from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from collections.abc import Iterable
+from functools import cache
+from math import comb
 
-from .bspline import _span_table
+import numpy as np
+from numpy.typing import NDArray
+
+from .bspline import _span_table, _SpanTable
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError
 
@@ -46,9 +61,120 @@ def small_query_limit(curve: BSplineCurve) -> int:
         return SMALL_QUERY_RATIONAL
     return SMALL_QUERY if curve.degree <= 5 else SMALL_QUERY_HIGH_DEGREE
 
+
 _U = 2.0**-53
 _NAN = float("nan")
 _NAN3 = (_NAN, _NAN, _NAN)
+
+
+#: Spans converted to Bernstein form together, on the first query in any of them.
+#: numpy's per-call cost dominates the conversion, so a block costs little more than
+#: one span (measured: the helix's 8 spans of degree 12 0.43 ms, 32 spans of the
+#: 200-pole cubic 0.26 ms).
+BEZIER_BLOCK = 32
+
+
+@cache
+def _triangle_layout(degree: int) -> tuple:
+    """The constants of :func:`_bezier_matrices` for one degree ``d``, by level
+    ``p = 1..d``: where the four knots of each function's two factors sit in a span's
+    window ``t_{r-d} .. t_{r+d+1}``, where the factors go in the level's two
+    ``(d + 1, d)`` matrices (row: function ``i``; column: the function ``i - 1`` or ``i``
+    of the level below), and the ``(p, p + 1)`` degree-raising matrices that take a
+    coefficient ``f_j`` to ``j`` with weight ``(p - j) / p`` (the ``1 - s`` part) or to
+    ``j + 1`` with weight ``(j + 1) / p`` (the ``s`` part)."""
+    d = degree
+    lv, fn = [], []  # (level index, function) of the existing rise terms, fall terms
+    for p in range(1, d + 1):
+        lv += [(p - 1, i) for i in range(1, p + 1)]
+        fn += [(p - 1, i) for i in range(p)]
+    rise = np.array(lv, dtype=np.intp).T  # rows: level, function
+    fall = np.array(fn, dtype=np.intp).T
+    p_r, p_f = rise[0] + 1, fall[0] + 1
+    knots_at = (
+        d + rise[1] - p_r,  # t_{r-p+i}
+        d + rise[1],  # t_{r+i}
+        d + fall[1] + 1,  # t_{r+i+1}
+        d + fall[1] - p_f + 1,  # t_{r-p+i+1}
+    )
+    raise0, raise1 = [], []
+    for p in range(1, d + 1):
+        j = np.arange(p)
+        e0 = np.zeros((p, p + 1))
+        e1 = np.zeros((p, p + 1))
+        e0[j, j] = (p - j) / p
+        e1[j, j + 1] = (j + 1) / p
+        raise0.append(e0)
+        raise1.append(e1)
+    return rise, fall, knots_at, raise0, raise1
+
+
+def _bezier_matrices(
+    knots: NDArray[np.float64], degree: int, spans: NDArray[np.intp], low: int
+) -> list[NDArray[np.float64]]:
+    """The Bernstein coefficients of the B-spline basis functions on each of ``spans``.
+
+    Entry ``p - low`` (``p = low..degree``) is ``(S, p + 1, p + 1)``: row ``i`` holds
+    the Bezier coefficients, in ``s = (u - t_r) / (t_{r+1} - t_r)``, of
+    ``N_{r-p+i, p}`` on the span ``[t_r, t_{r+1}]``. It is the Cox-de Boor recursion
+    (seed eq. 2.1) run on coefficients: ``N_{r-p+i, p}`` is ``N_{r-p+i, p-1}`` times
+    ``(u - t_{r-p+i}) / (t_{r+i} - t_{r-p+i})`` plus ``N_{r-p+i+1, p-1}`` times
+    ``(t_{r+i+1} - u) / (t_{r+i+1} - t_{r-p+i+1})``, and a Bernstein polynomial of
+    degree ``p - 1`` times ``l0 (1 - s) + l1 s`` has the coefficients
+    ``((p - j) / p) l0 f_j + (j / p) l1 f_{j-1}``. As matrices, level ``p`` is
+    ``R0 F E0 + R1 F E1`` with ``F`` the level below, ``R0``, ``R1`` its factors at
+    ``s = 0`` and ``s = 1`` (two non-zeros a row) and ``E0``, ``E1`` the degree raising.
+    Every factor is non-negative on the span, so nothing cancels, and each column sums
+    to one (the basis is a partition of unity): a spline's Bezier coefficients are
+    convex combinations of its control points.
+    """
+    d, m = degree, spans.size
+    rise, fall, (lo_at, hi_at, up_at, lo1_at), raise0, raise1 = _triangle_layout(d)
+    window = knots[spans[:, None] - d + np.arange(2 * d + 2)]  # t_{r-d} .. t_{r+d+1}
+    a, b = window[:, d, None], window[:, d + 1, None]
+    lo, hi, up, lo1 = window[:, lo_at], window[:, hi_at], window[:, up_at], window[:, lo1_at]
+    # both denominators straddle the span, so they are positive
+    rise_den, fall_den = hi - lo, up - lo1
+    # per level: rows 0..d the factors at s = 0, rows d+1..2d+1 those at s = 1
+    fac = np.zeros((m, d, 2 * (d + 1), d))
+    fac[:, rise[0], rise[1], rise[1] - 1] = (a - lo) / rise_den
+    fac[:, rise[0], d + 1 + rise[1], rise[1] - 1] = (b - lo) / rise_den
+    fac[:, fall[0], fall[1], fall[1]] = (up - a) / fall_den
+    fac[:, fall[0], d + 1 + fall[1], fall[1]] = (up - b) / fall_den
+    level = np.ones((m, 1, 1))
+    out = [level] if low == 0 else []
+    for p in range(1, d + 1):
+        x = fac[:, p - 1, :, :p] @ level  # (m, 2 (d + 1), p)
+        level = x[:, : p + 1] @ raise0[p - 1] + x[:, d + 1 : d + p + 2] @ raise1[p - 1]
+        if p >= low:
+            out.append(level)
+    return out
+
+
+@cache
+def _binomials(n: int) -> NDArray[np.float64]:
+    return np.array([comb(n, i) for i in range(n + 1)], dtype=float)[None, :, None]
+
+
+def _bezier_block(
+    table: _SpanTable, knots: NDArray[np.float64], degree: int, spans: NDArray[np.intp]
+) -> list[list[list[list[float]]]]:
+    """Per span of ``spans``, for each derivative ``k = 0..min(3, degree)``: the span's
+    Bezier coefficients of the ``k``-th derivative in local units (the derivative
+    control points of the span table converted), each multiplied by its binomial
+    ``C(n, i)``, ``n = degree - k``; three columns, five for the first and second
+    derivatives, whose two bound columns the masks need."""
+    top = min(3, degree)
+    mats = _bezier_matrices(knots, degree, spans, degree - top)
+    slots = table.slot[spans]
+    per_k = []
+    for k in range(top + 1):
+        n = degree - k
+        cols = 5 if k in (1, 2) else 3
+        local = table.dcp[slots, k, : n + 1, :cols]  # (S, n + 1, cols)
+        bez = np.matmul(mats[top - k].transpose(0, 2, 1), local)
+        per_k.append((bez * _binomials(n)).tolist())
+    return [list(x) for x in zip(*per_k, strict=True)]
 
 
 class _Curve:
@@ -62,6 +188,7 @@ class _Curve:
         while k[last] == k[last + 1]:
             last -= 1
         self.table = table
+        self.knot_array = k
         self.knots = k.tolist()
         self.degree = d
         self.first, self.last = d, last
@@ -69,31 +196,41 @@ class _Curve:
         self.rational = curve.weights is not None
         self.pexp = table.pexp
         self.spans: dict[int, tuple] = {}
+        self.bezier: dict[int, tuple] = {}
 
     def span(self, r: int) -> tuple:
-        """Span ``r``'s row: reference point, exponent, the local data (derivative control
-        points by derivative, or the local points and weights of a rational curve), and
-        the knots and knot differences of the basis recursion (constants of the span)."""
+        """Span ``r``'s row of a rational curve for the basis-function recursion:
+        reference point, exponent, the local points and weights, and the knots and
+        knot differences of the recursion (constants of the span)."""
         row = self.spans.get(r)
         if row is None:
             t, kn, d = self.table, self.knots, self.degree
             s = int(t.slot[r])
-            if self.rational:
-                local = (t.loc[s].tolist(), t.w[s].tolist())
-            else:
-                # point and third derivative need only the coordinates, the first and
-                # second also the two bound columns
-                top = min(3, d)
-                local = tuple(
-                    [tuple(p) for p in t.dcp[s, k, : d - k + 1, : 5 if k in (1, 2) else 3].tolist()]
-                    for k in range(top + 1)
-                )
+            local = (t.loc[s].tolist(), t.w[s].tolist())
             lk = [kn[r + 1 - j] for j in range(1, d + 1)]
             rk = [kn[r + j] for j in range(1, d + 1)]
             dens = [[kn[r + 1 + q] - kn[r + 1 - j + q] for q in range(j)] for j in range(d + 1)]
             row = (t.ref[s].tolist(), int(t.expo[s]), local, lk, rk, dens)
             self.spans[r] = row
         return row
+
+    def bezier_span(self, r: int) -> tuple:
+        """Span ``r``'s Bernstein row of an integral curve: reference point, exponent,
+        the knots ``t_r``, ``t_{r+1}``, and per derivative its Bezier coefficients
+        (times their binomials). The span's block of :data:`BEZIER_BLOCK` spans is
+        converted on its first query, so every query of a span takes the same path and
+        gives the same bits."""
+        row = self.bezier.get(r)
+        if row is not None:
+            return row
+        t, kn = self.table, self.knots
+        at = int(t.slot[r]) // BEZIER_BLOCK * BEZIER_BLOCK
+        spans = np.flatnonzero(t.slot >= 0)[at : at + BEZIER_BLOCK]
+        coefs = _bezier_block(t, self.knot_array, self.degree, spans)
+        for q, c in zip(spans.tolist(), coefs, strict=True):
+            s = int(t.slot[q])
+            self.bezier[q] = (t.ref[s].tolist(), int(t.expo[s]), kn[q], kn[q + 1], c)
+        return self.bezier[r]
 
 
 def _lists(curve: BSplineCurve) -> _Curve:
@@ -127,45 +264,69 @@ def _rows(row: tuple, d: int, u: float, low: int) -> list[list[float]]:
     return rows
 
 
-def _dot3(basis: list[float], points: list[tuple]) -> tuple[float, float, float]:
+def _horner3(coefs: Iterable[list[float]], x: float) -> tuple[float, float, float]:
     ax = ay = az = 0.0
-    for b, (px, py, pz) in zip(basis, points, strict=True):
-        ax += px * b
-        ay += py * b
-        az += pz * b
+    for cx, cy, cz in coefs:
+        ax = ax * x + cx
+        ay = ay * x + cy
+        az = az * x + cz
     return ax, ay, az
 
 
-def _dot5(basis: list[float], points: list[tuple]) -> tuple[float, ...]:
+def _horner5(coefs: Iterable[list[float]], x: float) -> tuple[float, ...]:
     ax = ay = az = ap = aq = 0.0
-    for b, (px, py, pz, pp, pq) in zip(basis, points, strict=True):
-        ax += px * b
-        ay += py * b
-        az += pz * b
-        ap += pp * b
-        aq += pq * b
+    for cx, cy, cz, cp, cq in coefs:
+        ax = ax * x + cx
+        ay = ay * x + cy
+        az = az * x + cz
+        ap = ap * x + cp
+        aq = aq * x + cq
     return ax, ay, az, ap, aq
 
 
 _ZERO3 = (0.0, 0.0, 0.0)
-_ZERO5 = (0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def _integral(data: _Curve, u: float, r: int) -> tuple:
-    d = data.degree
+    """The local derivatives at ``u`` on span ``r`` of an integral curve: reference
+    point, exponent, point, first, second and third derivative, and the bounds ``m1``,
+    ``m2`` of the masks (the bound columns evaluated like the coordinates)."""
+    return _bernstein(data.bezier_span(r), data.degree, u)
+
+
+def _bernstein(row: tuple, d: int, u: float) -> tuple:
+    """:func:`_integral` from the span's Bernstein form:
+    ``C^(k) = sum_i C(n, i) b_i s^i s1^(n-i)`` (``s1 = 1 - s``, ``n = d - k``), as
+    ``s1^n`` times a polynomial in ``s / s1`` (Horner from the last coefficient), or past
+    the middle of the span as ``s^n`` times one in ``s1 / s`` (from the first)."""
     top = min(3, d)
-    row = data.span(r)
-    rows = _rows(row, d, u, d - top)
-    dcp = row[2]
-    # the k-th derivative: the basis of degree d - k against d - k + 1 derivative points
-    c0 = _dot3(rows[top], dcp[0])
-    x1, y1, z1, p1, q1 = _dot5(rows[top - 1], dcp[1]) if top >= 1 else _ZERO5
-    x2, y2, z2, p2, q2 = _dot5(rows[top - 2], dcp[2]) if top >= 2 else _ZERO5
-    c3 = _dot3(rows[0], dcp[3]) if top >= 3 else _ZERO3
+    ref, expo, a, b, coefs = row
+    h = b - a
+    s, s1 = (u - a) / h, (b - u) / h
+    if s <= s1:
+        x, base, order = s / s1, s1, reversed
+    else:
+        x, base, order = s1 / s, s, iter
+    f = base ** (d - top)  # base^(d - k), from k = top down to k = 0
+    c3 = _ZERO3
+    if top >= 3:
+        x3, y3, z3 = _horner3(order(coefs[3]), x)
+        c3 = (x3 * f, y3 * f, z3 * f)
+        f *= base
+    x2 = y2 = z2 = p2 = q2 = 0.0
+    if top >= 2:
+        x2, y2, z2, p2, q2 = _horner5(order(coefs[2]), x)
+        x2, y2, z2, p2, q2 = x2 * f, y2 * f, z2 * f, p2 * f, q2 * f
+        f *= base
+    x1, y1, z1, p1, q1 = _horner5(order(coefs[1]), x)
+    x1, y1, z1, p1, q1 = x1 * f, y1 * f, z1 * f, p1 * f, q1 * f
+    f *= base
+    x0, y0, z0 = _horner3(order(coefs[0]), x)
+    c0 = (x0 * f, y0 * f, z0 * f)
     dist = math.sqrt(c0[0] * c0[0] + c0[1] * c0[1] + c0[2] * c0[2])
     m1 = p1 + dist * q1
     m2 = p2 + dist * q2
-    return row[0], row[1], c0, (x1, y1, z1), (x2, y2, z2), c3, m1, m2
+    return ref, expo, c0, (x1, y1, z1), (x2, y2, z2), c3, m1, m2
 
 
 def _basis_derivatives(

@@ -1,8 +1,8 @@
 """The compiled bulk kernel (:mod:`cadbertrand.compiled`) against the numpy paths.
 
-The kernel performs the small-query path's operations in the same order with IEEE
-arithmetic, so it equals that path, and the vectorized path's gathered branch (which
-gathers control points per parameter and sums in the same order), bit for bit. The
+The kernel performs the vectorized path's gathered branch's operations (the basis
+recursion against control points gathered per parameter) in the same order with IEEE
+arithmetic, so it equals that branch bit for bit. The
 grouped branch (per-span matrix products, another summation order) is held to the
 1e4 ulps of tests/test_pointwise.py.
 """

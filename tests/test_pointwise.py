@@ -1,12 +1,15 @@
 """The small-query path (:mod:`cadbertrand.pointwise`) against the vectorized path.
 
 Up to ``SMALL_QUERY`` parameters ``frenet`` computes on Python floats; the same
-query padded past the threshold runs the vectorized numpy path. The two perform the
-same operations in the same order where the vectorized path gathers control points
-per parameter, so they agree bit for bit there; the vectorized path's per-span
-matrix products (many parameters per span) sum in another order, so there the two
-differ by the rounding of those sums as the quantity's conditioning amplifies it
-(measured up to 1e-13 relative in curvature on random curves): held to 1e4 ulps.
+query padded past the threshold runs the vectorized numpy path. For rational curves
+the two perform the same operations in the same order where the vectorized path
+gathers control points per parameter, so they agree bit for bit there. Integral
+curves are evaluated in Bernstein form on the small path (each span converted once),
+and the vectorized path's per-span matrix products (many parameters per span) sum in
+another order: there the two differ by rounding as the quantity's conditioning
+amplifies it (measured up to 1e-13 relative in curvature on random curves), held to
+1e4 ulps. Both are held to the 60-digit reference in tests/test_reference.py (its
+``one-point`` and ``bulk`` methods).
 """
 
 from __future__ import annotations
@@ -14,8 +17,9 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given
 
-from cadbertrand import frenet, load_curve
-from cadbertrand.pointwise import SMALL_QUERY_RATIONAL
+from cadbertrand import BSplineCurve, frenet, load_curve
+from cadbertrand.bspline import insert_knot
+from cadbertrand.pointwise import SMALL_QUERY_RATIONAL, _bezier_matrices
 
 from .conftest import curves, sample_parameters
 
@@ -40,12 +44,20 @@ def _same(f, g, n: int, ulps: float, scale: float) -> None:
         assert np.all(np.abs(a[ok] - b[ok]) <= tol), name
 
 
-@given(curves(min_degree=1, max_degree=12, rational=None, clamped=None))
-def test_small_query_equals_the_gathered_vectorized_path(curve):
+@given(curves(min_degree=1, max_degree=12, rational=True, clamped=None))
+def test_small_query_equals_the_gathered_vectorized_path_on_rational_curves(curve):
     u = sample_parameters(curve, n=5)[:SMALL_QUERY_RATIONAL]
     f = frenet(curve, u)
     g = frenet(curve, np.r_[u, u, u])  # past the threshold, few per span: gathered
     _same(f, g, u.size, 0.0, curve.scale)
+
+
+@given(curves(min_degree=1, max_degree=12, rational=False, clamped=None))
+def test_small_query_in_bernstein_form_equals_the_gathered_vectorized_path(curve):
+    u = sample_parameters(curve, n=5)[:SMALL_QUERY_RATIONAL]
+    f = frenet(curve, u)
+    g = frenet(curve, np.r_[u, u, u])
+    _same(f, g, u.size, 1e4, curve.scale)
 
 
 @given(curves(min_degree=1, max_degree=12, rational=None, clamped=None))
@@ -59,10 +71,53 @@ def test_small_query_equals_the_grouped_vectorized_path(curve):
 
 def test_small_query_on_the_helix_at_its_knots():
     """build123d's helix (degree 12, knots of multiplicity 11): a scalar query, exactly
-    at every knot, equals the vectorized answer."""
+    at every knot (where the Bernstein form is the end coefficient itself), equals the
+    vectorized answer to rounding."""
     helix = load_curve("example:helix")
     knots = np.unique(helix.knots)
     for t in knots.tolist():
-        f, g = frenet(helix, t), frenet(helix, np.r_[t, knots, knots])
-        for name in FIELDS:
-            assert np.array_equal(getattr(f, name), getattr(g, name)[0]), name
+        f, g = frenet(helix, np.array([t])), frenet(helix, np.r_[t, knots, knots])
+        _same(f, g, 1, 1e3, helix.scale)
+
+
+def _bezier_points_by_insertion(curve: BSplineCurve, span: int) -> np.ndarray:
+    """The Bezier points of one span by knot insertion (Boehm; an algorithm apart from
+    the Bernstein conversion): every interior knot raised to multiplicity d."""
+    d = curve.degree
+    c = curve
+    for x in np.unique(curve.knots[d + 1 : -d - 1]).tolist():
+        have = int(np.sum(c.knots == x))
+        if have < d:
+            c = insert_knot(c, x, d - have)
+    a = curve.knots[span]
+    i = int(np.searchsorted(c.knots, a, side="right")) - 1  # the span in the new knots
+    return c.control_points[i - d : i + 1]
+
+
+@given(curves(min_degree=1, max_degree=12, rational=False, clamped=True))
+def test_bernstein_matrices_against_knot_insertion(curve):
+    """The conversion behind the Bernstein form: non-negative, columns summing to one,
+    and the Bezier points it gives equal those of knot insertion to rounding."""
+    d, k = curve.degree, curve.knots
+    spans = np.flatnonzero(k[d : -d - 1] < k[d + 1 : k.size - d]) + d
+    (m,) = _bezier_matrices(k, d, spans, d)
+    assert np.all(m >= 0)
+    assert np.allclose(m.sum(axis=1), 1.0, rtol=0, atol=1e-14)
+    size = np.abs(curve.control_points).max()
+    for row, r in zip(m, spans.tolist(), strict=True):
+        mine = row.T @ curve.control_points[r - d : r + 1]
+        theirs = _bezier_points_by_insertion(curve, r)
+        assert np.abs(mine - theirs).max() <= 1e-13 * size
+
+
+def test_repeated_queries_give_the_same_bits():
+    """The Bernstein form is built on the first query, so the first answer and the
+    hundredth are the same (no answer depends on how often a curve was asked)."""
+    helix = load_curve("example:helix")
+    fresh = BSplineCurve(helix.degree, helix.knots, helix.control_points)
+    t = 0.3 * fresh.domain[0] + 0.7 * fresh.domain[1]
+    first = frenet(fresh, t)
+    for _ in range(99):
+        last = frenet(fresh, t)
+    for name in FIELDS:
+        assert np.array_equal(getattr(first, name), getattr(last, name)), name

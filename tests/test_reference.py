@@ -57,7 +57,11 @@ TOL = {
 FLOOR_FACTOR = 100.0
 OCCT_SLACK = 1000.0
 QUANTITIES = tuple(TOL)
-METHODS = ("derivatives", "closed-form")
+#: ``derivatives`` takes each curve's parameters as one array (the small-query path up
+#: to its limit, the vectorized path past it); ``one-point`` asks for them one float at
+#: a time (the small-query path always, in Bernstein form for integral curves);
+#: ``bulk`` repeats them past every threshold (the vectorized path always).
+METHODS = ("derivatives", "one-point", "bulk", "closed-form")
 
 
 # -- the reference, once per process ---------------------------------------------------
@@ -109,6 +113,20 @@ def _checked(method: str, index: int, case: corpus.Case) -> bool:
     return method != "closed-form" or case.family in CLOSED_FORM_FAMILIES or index % 3 == 0
 
 
+def _frames(curve: BSplineCurve, u: np.ndarray, method: str) -> dict[str, np.ndarray]:
+    """``frenet`` at ``u`` by ``method`` (see :data:`METHODS`), as arrays by field."""
+    fields = ("point", "tangent", "normal", "binormal", "curvature", "torsion", "valid", "regular")
+    if method == "one-point":
+        frames = [frenet(curve, t) for t in u.tolist()]
+        return {q: np.array([getattr(f, q) for f in frames]) for q in fields}
+    if method == "bulk":
+        reps = -(-30 // u.size)
+        f = frenet(curve, np.tile(u, reps))
+        return {q: np.asarray(getattr(f, q))[: u.size] for q in fields}
+    f = frenet(curve, u, method=method)
+    return {q: np.asarray(getattr(f, q)) for q in fields}
+
+
 @cache
 def _evaluate(method: str) -> dict[str, np.ndarray]:
     """cadbertrand's answers at every corpus point, stacked like :func:`_table`.
@@ -137,14 +155,14 @@ def _evaluate(method: str) -> dict[str, np.ndarray]:
                 blank(m, refused=False)
                 continue
             try:
-                f = frenet(case.curve, np.array(case.params), method=method)
+                f = _frames(case.curve, np.array(case.params), method)
             except CadBertrandError:
                 if case.family != "extreme":
                     raise
                 blank(m, refused=True)
                 continue
             for q in (*fields, "valid", "regular"):
-                parts[q].append(np.asarray(getattr(f, q)))
+                parts[q].append(f[q])
             parts["refused"].append(np.zeros(m, bool))
             parts["checked"].append(np.ones(m, bool))
     return {k: np.concatenate(v) for k, v in parts.items()}
@@ -199,7 +217,8 @@ def _assessed(method: str, quantity: str) -> np.ndarray:
 
     The point everywhere; the tangent wherever the speed is well-conditioned; the
     normal, binormal, curvature and torsion at well-posed points, and at in-between
-    points the evaluator reports as valid. Never on a curve refused as a whole (see
+    points the evaluator reports as valid, the torsion there only where its own floor
+    is not above ``ILL_POSED_FLOOR``. Never on a curve refused as a whole (see
     :func:`_evaluate`).
     """
     ref, ev = _table(), _evaluate(method)
@@ -209,7 +228,21 @@ def _assessed(method: str, quantity: str) -> np.ndarray:
         return answered
     if quantity == "tangent":
         return answered & ~ref["zero_speed"] & (ref["floor_tangent"] <= mpref.ILL_POSED_FLOOR)
-    return answered & ((kind == "well-posed") | ((kind == "in-between") & ev["valid"]))
+    held = answered & ((kind == "well-posed") | ((kind == "in-between") & ev["valid"]))
+    if quantity == "torsion":
+        # The torsion is held where its own floor is not ill-posed either: at an
+        # in-between point of exactly planar data beside a straight run (curvature
+        # 1e-6..1e-7, torsion exactly 0), one ulp of the data moves the torsion by
+        # 3e-4..0.5 of kappa + |tau|, so what a float evaluator reports there is the
+        # rounding of the data's last bits (rational straight-run/d6-span9, whose
+        # weights come from np.exp and so differ by an ulp between CPUs: cadbertrand
+        # 0.11 and 82 of kappa + |tau| on one machine, within tolerance on another;
+        # OCCT 1.4e-3 and 1.3e4). The same bound as the normal's, ILL_POSED_FLOOR,
+        # relative to kappa + |tau|.
+        with np.errstate(all="ignore"):
+            floor = ref["floor_torsion"] / (ref["curvature"] + np.abs(ref["torsion"]))
+        held &= ~((kind == "in-between") & (floor > mpref.ILL_POSED_FLOOR))
+    return held
 
 
 def _report(rows: np.ndarray, values: dict[str, np.ndarray], n: int = 12) -> str:
