@@ -128,36 +128,50 @@ def _assemble(
     speed by ``2**(expo - pexp)``). Regular where ``u m1 <= speed_rtol |C'|``; valid
     where also ``u (m2 |C'| + |D2| m1) <= curvature_rtol |C' x D2|``.
     """
-    m = c1.shape[1]
-    # |C'| and |D2| together: (x x + y y) + z z, as the small-query path sums them
-    sq = np.square(np.array([c1, d2]))
-    norms = sq[:, 0] + sq[:, 1]
-    norms += sq[:, 2]
-    speed, acc = np.sqrt(norms, out=norms)
-    # rows cx = y1 z2 - z1 y2, cy = z1 x2 - x1 z2, cz = x1 y2 - y1 x2
-    cross = c1[_YZX] * d2[_ZXY]
-    cross -= c1[_ZXY] * d2[_YZX]
-    sq = cross * cross
-    cn2 = sq[0] + sq[1]
-    cn2 += sq[2]
+    # row by row on contiguous (m,) arrays, in the small-query path's order
+    x1, y1, z1 = c1
+    x2, y2, z2 = d2
+    speed = x1 * x1 + y1 * y1
+    speed += z1 * z1
+    acc = x2 * x2 + y2 * y2
+    acc += z2 * z2
+    np.sqrt(speed, out=speed)
+    np.sqrt(acc, out=acc)
+    # cx = y1 z2 - z1 y2, cy = z1 x2 - x1 z2, cz = x1 y2 - y1 x2
+    cx = y1 * z2
+    cx -= z1 * y2
+    cy = z1 * x2
+    cy -= x1 * z2
+    cz = x1 * y2
+    cz -= y1 * x2
+    cn2 = cx * cx + cy * cy
+    cn2 += cz * cz
     cn = np.sqrt(cn2)
     regular = (speed > 0) & (_U * m1 <= speed_rtol * speed)
     valid = regular & (cn > 0) & (_U * (m2 * speed + acc * m1) <= curvature_rtol * cn)
+    m = speed.size
     tangent, normal, binormal = np.empty((m, 3)), np.empty((m, 3)), np.empty((m, 3))
-    tt, nt, bt = tangent.T, normal.T, binormal.T  # (3, m) views, written in place
+    tx, ty, tz = tangent.T  # (m,) column views, written in place
+    nx, ny, nz = normal.T
+    bx, by, bz = binormal.T
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        np.divide(c1, speed, out=tt)
-        np.divide(cross, cn, out=bt)
+        for v, w in ((x1, tx), (y1, ty), (z1, tz)):
+            np.divide(v, speed, out=w)
+        for v, w in ((cx, bx), (cy, by), (cz, bz)):
+            np.divide(v, cn, out=w)
         down = -expo
         kappa = np.ldexp(cn / (speed * speed * speed), down)
-        sq = cross * d3
-        det = sq[0] + sq[1]
-        det += sq[2]
+        det = cx * d3[0] + cy * d3[1]
+        det += cz * d3[2]
         torsion = np.ldexp(det / cn2, down)
         speed = np.ldexp(speed, expo - pexp)
     # N = B x T
-    np.multiply(bt[_YZX], tt[_ZXY], out=nt)
-    nt -= bt[_ZXY] * tt[_YZX]
+    np.multiply(by, tz, out=nx)
+    nx -= bz * ty
+    np.multiply(bz, tx, out=ny)
+    ny -= bx * tz
+    np.multiply(bx, ty, out=nz)
+    nz -= by * tx
     if valid.all():
         finite = np.isfinite(speed).all() and np.isfinite(kappa * torsion).all()
         zero = (speed == 0).any() or (kappa == 0).any()

@@ -150,12 +150,18 @@ def fit_lsq(
     col = first[starts]
     gram = np.add.reduceat(vals[:, :, None] * vals[:, None, :], starts, axis=0)
     local = np.add.reduceat(vals[:, :, None] * y[:, None, :], starts, axis=0)
-    band = np.zeros((p + 1, n))
-    rhs = np.zeros((n, y.shape[1]))
-    for a in range(p + 1):
-        rhs[col + a] += local[:, a]
-        for b in range(a, p + 1):
-            band[p - (b - a), col + b] += gram[:, a, b]
+    # band[p - (b - a), col + b] += gram[:, a, b] and rhs[col + a] += local[:, a] for
+    # every group and a <= b at once (groups overlap in the band: summed by bincount)
+    a, b = np.triu_indices(p + 1)
+    cells = ((p - (b - a)) * n + b)[None, :] + col[:, None]
+    band = np.bincount(
+        cells.ravel(), weights=gram[:, a, b].ravel(), minlength=(p + 1) * n
+    ).reshape(p + 1, n)
+    rows = (col[:, None] + np.arange(p + 1)[None, :]).ravel()
+    rhs = np.stack(
+        [np.bincount(rows, weights=local[:, :, i].ravel(), minlength=n) for i in range(y.shape[1])],
+        axis=1,
+    )
     factor = cholesky_banded(band, lower=False, check_finite=False)
     coefs = cho_solve_banded((factor, False), rhs, check_finite=False)
     # one step of iterative refinement on the residual: the normal equations square

@@ -35,7 +35,6 @@ from .errors import DegenerateGeometryError
 
 __all__ = [
     "SMALL_QUERY",
-    "SMALL_QUERY_HIGH_DEGREE",
     "SMALL_QUERY_RATIONAL",
     "frame_lists",
     "in_domain",
@@ -43,23 +42,19 @@ __all__ = [
 ]
 
 #: Up to this many parameters :func:`cadbertrand.frenet` evaluates an integral curve
-#: of degree up to 5 per parameter on Python floats: the measured crossover with the
-#: vectorized path (200-pole cubic: 112 against 123 us at 10 parameters, 128 against
-#: 123 us at 12).
-SMALL_QUERY = 12
-#: The same for integral curves of higher degree (the degree-12 helix: 214 against
-#: 207 us at 8 parameters, 258 against 214 us at 10).
-SMALL_QUERY_HIGH_DEGREE = 8
-#: The same for rational curves (a rational cubic of 40 poles: 235 against 296 us at
-#: 6 parameters, 303 against 294 us at 8).
+#: per parameter on Python floats, in Bernstein form: the measured crossover with the
+#: vectorized path (benchmarks/frames.py sizes, one run: the degree-12 helix 589 against
+#: 639 us at 32 parameters, 720 against 517 at 48; the 200-pole cubic 237 against 308
+#: at 24, 294 against 275 at 32).
+SMALL_QUERY = 24
+#: The same for rational curves, which keep the basis-function recursion (a rational
+#: cubic of 40 poles: 666 against 750 us at 8 parameters, 982 against 793 at 12).
 SMALL_QUERY_RATIONAL = 8
 
 
 def small_query_limit(curve: BSplineCurve) -> int:
     """The most parameters :func:`cadbertrand.frenet` evaluates on this path."""
-    if curve.weights is not None:
-        return SMALL_QUERY_RATIONAL
-    return SMALL_QUERY if curve.degree <= 5 else SMALL_QUERY_HIGH_DEGREE
+    return SMALL_QUERY_RATIONAL if curve.weights is not None else SMALL_QUERY
 
 
 _U = 2.0**-53

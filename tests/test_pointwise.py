@@ -19,11 +19,17 @@ from hypothesis import given
 
 from cadbertrand import BSplineCurve, frenet, load_curve
 from cadbertrand.bspline import insert_knot
-from cadbertrand.pointwise import SMALL_QUERY_RATIONAL, _bezier_matrices
+from cadbertrand.pointwise import SMALL_QUERY_RATIONAL, _bezier_matrices, small_query_limit
 
 from .conftest import curves, sample_parameters
 
 FIELDS = ("point", "tangent", "normal", "binormal", "curvature", "torsion", "speed")
+
+
+def _past(curve: BSplineCurve, u: np.ndarray) -> np.ndarray:
+    """``u`` repeated past the small-query limit (few parameters per span: the
+    vectorized path's gathered branch)."""
+    return np.tile(u, small_query_limit(curve) // u.size + 2)
 
 
 def _same(f, g, n: int, ulps: float, scale: float) -> None:
@@ -48,7 +54,7 @@ def _same(f, g, n: int, ulps: float, scale: float) -> None:
 def test_small_query_equals_the_gathered_vectorized_path_on_rational_curves(curve):
     u = sample_parameters(curve, n=5)[:SMALL_QUERY_RATIONAL]
     f = frenet(curve, u)
-    g = frenet(curve, np.r_[u, u, u])  # past the threshold, few per span: gathered
+    g = frenet(curve, _past(curve, u))  # past the threshold, few per span: gathered
     _same(f, g, u.size, 0.0, curve.scale)
 
 
@@ -56,7 +62,7 @@ def test_small_query_equals_the_gathered_vectorized_path_on_rational_curves(curv
 def test_small_query_in_bernstein_form_equals_the_gathered_vectorized_path(curve):
     u = sample_parameters(curve, n=5)[:SMALL_QUERY_RATIONAL]
     f = frenet(curve, u)
-    g = frenet(curve, np.r_[u, u, u])
+    g = frenet(curve, _past(curve, u))
     _same(f, g, u.size, 1e4, curve.scale)
 
 
@@ -76,7 +82,7 @@ def test_small_query_on_the_helix_at_its_knots():
     helix = load_curve("example:helix")
     knots = np.unique(helix.knots)
     for t in knots.tolist():
-        f, g = frenet(helix, np.array([t])), frenet(helix, np.r_[t, knots, knots])
+        f, g = frenet(helix, np.array([t])), frenet(helix, _past(helix, np.r_[t, knots]))
         _same(f, g, 1, 1e3, helix.scale)
 
 
