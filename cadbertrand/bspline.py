@@ -189,6 +189,34 @@ def _basis_rows_gathered(
     return rows
 
 
+def _bernstein_rows(
+    knots: NDArray[np.float64],
+    degree: int,
+    u: NDArray[np.float64],
+    span: NDArray[np.intp],
+    low: int,
+) -> list[NDArray[np.float64]]:
+    """:func:`_basis_rows_gathered`'s rows for the span table's Bezier coefficients
+    (:meth:`_SpanTable.bezier_by_span`, binomials folded in): entry ``n - low`` is
+    ``(n + 1, m)``, ``s^i (1 - s)^(n - i)`` with ``s = (u - t_r) / (t_{r+1} - t_r)`` and
+    ``1 - s`` formed as ``(t_{r+1} - u) / (t_{r+1} - t_r)``. Products of non-negative
+    factors: each is exact to a few ulps."""
+    a, b = knots[span], knots[span + 1]
+    h = b - a
+    sp = np.empty((degree + 1, u.size))
+    tp = np.empty((degree + 1, u.size))
+    sp[0] = tp[0] = 1.0
+    np.divide(u - a, h, out=sp[1])
+    np.divide(b - u, h, out=tp[1])
+    for i in range(2, degree + 1):
+        np.multiply(sp[i - 1], sp[1], out=sp[i])
+        np.multiply(tp[i - 1], tp[1], out=tp[i])
+    return [sp[: n + 1] * tp[n::-1] for n in range(low, degree + 1)]
+
+
+#: Spans converted to Bernstein form at once (bounds the conversion's temporaries).
+_BEZIER_SPANS = 256
+
 #: Below this many parameters per span on average, evaluation gathers control
 #: points per parameter instead of looping over spans (which costs Python time
 #: per span).
@@ -278,6 +306,7 @@ class _SpanTable:
             self.dcp[:, q, : d + 1 - q] = new
             level = new
         self.order = order
+        self.degree = d
         # for gathering per parameter: the derivative control points of each k as
         # rows of one table ((sum_k (d + 1 - k) cols_k, S), no bound columns for k = 0
         # or 3), the span last
@@ -298,6 +327,37 @@ class _SpanTable:
             for i in range(1, d + 1)
         ]
         self.knot_rows = np.ascontiguousarray(np.concatenate(parts, axis=0))
+        self._bezier: NDArray[np.float64] | None = None
+
+    def bezier_by_span(self, knots: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:attr:`dcp_by_span` in Bernstein form: every span's Bezier coefficients of
+        each derivative, binomials folded in (:func:`cadbertrand.bernstein.coefficients`;
+        integral curves), in the same rows. Converted on first use, in blocks of
+        :data:`_BEZIER_SPANS` spans."""
+        if self._bezier is None:
+            from .bernstein import coefficients
+
+            spans = np.flatnonzero(self.slot >= 0)
+            out = np.empty_like(self.dcp_by_span)
+            for lo in range(0, spans.size, _BEZIER_SPANS):
+                part = spans[lo : lo + _BEZIER_SPANS]
+                blocks = coefficients(self, knots, self.degree, part)
+                rows = [b.transpose(1, 2, 0).reshape(-1, part.size) for b in blocks]
+                out[:, lo : lo + part.size] = np.concatenate(rows, axis=0)
+            self._bezier = out
+        return self._bezier
+
+    def bezier_padded(self, knots: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:meth:`bezier_by_span` laid out like :attr:`dcp` ((S, order + 1, d + 1, 5),
+        zeros where a derivative has fewer coefficients or columns), for the compiled
+        kernel."""
+        rows = self.bezier_by_span(knots)
+        out = np.zeros((*self.dcp.shape[:3], 5))
+        at = 0
+        for k, (nj, nc) in enumerate(self.dcp_shapes):
+            out[:, k, :nj, :nc] = rows[at : at + nj * nc].reshape(nj, nc, -1).transpose(2, 0, 1)
+            at += nj * nc
+        return out
 
 
 def _span_table(curve: BSplineCurve, order: int) -> _SpanTable:
@@ -330,11 +390,16 @@ def _local_homogeneous(
     # unsorted ones, which the gathered path takes without sorting)
     runs = int(np.count_nonzero(span[1:] != span[:-1])) + 1
     if u.size < _GROUP_MIN * runs:
+        integral = curve.weights is None
+        by_span = table.bezier_by_span(curve.knots) if integral else table.dcp_by_span
         for c0 in range(0, u.size, _GATHER_BLOCK):
             sl = slice(c0, c0 + _GATHER_BLOCK)
             s = slot[sl]
-            rows = _basis_rows_gathered(table, curve.knots, d, u[sl], span[sl], s, d - top)
-            gathered = table.dcp_by_span.take(s, axis=1)
+            if integral:
+                rows = _bernstein_rows(curve.knots, d, u[sl], span[sl], d - top)
+            else:
+                rows = _basis_rows_gathered(table, curve.knots, d, u[sl], span[sl], s, d - top)
+            gathered = by_span.take(s, axis=1)
             at = 0
             for k in range(top + 1):
                 # the bound columns (last two) serve the first and second derivatives

@@ -1,11 +1,11 @@
 """A compiled bulk kernel for the Frenet apparatus of integral curves (optional, numba).
 
-The per-parameter arithmetic of the vectorized path's gathered branch (the span's
-basis functions by the Cox-de Boor recursion, seed eq. 2.1, against the span's
-derivative control points from the proof of seed Thm 3.1, then the frame assembled as
-in :mod:`cadbertrand.frenet`), compiled by numba with IEEE arithmetic (no fast-math,
-no contraction into fused multiply-adds): the same operations in the same order, so
-the results equal that branch bit for bit (tests/test_compiled.py holds it to that).
+The per-parameter arithmetic of the vectorized path's gathered branch (each span's
+Bezier coefficients, :mod:`cadbertrand.bernstein`, against the Bernstein polynomials
+``s^i (1 - s)^(n - i)``, then the frame assembled as in :mod:`cadbertrand.frenet`),
+compiled by numba with IEEE arithmetic (no fast-math, no contraction into fused
+multiply-adds): the same operations in the same order, so the results equal that
+branch bit for bit (tests/test_compiled.py holds it to that).
 
 numba comes with the ``fast`` extra. It is imported, and the kernel compiled, only on
 the first query of at least :data:`COMPILED_MIN` parameters (compiling costs a
@@ -63,7 +63,7 @@ def _build() -> Any:
         slot,
         ref,
         expo,
-        dcp,
+        bez,
         pexp,
         crtol,
         srtol,
@@ -80,12 +80,8 @@ def _build() -> Any:
         unit = 2.0**-53
         nan = math.nan
         top = min(3, d)
-        low = d - top
-        left = np.empty(max(d, 1))
-        right = np.empty(max(d, 1))
-        prev = np.empty(d + 1)
-        new = np.empty(d + 1)
-        rows = np.zeros((top + 1, d + 1))
+        sp = np.empty(d + 1)
+        tp = np.empty(d + 1)
         acc = np.zeros((4, 5))
         nk = kn.size
         for i in range(u.size):
@@ -99,34 +95,28 @@ def _build() -> Any:
                     lo = mid + 1
             r = min(max(lo - 1, first), last)
             s = slot[r]
-            for j in range(1, d + 1):
-                left[j - 1] = t - kn[r + 1 - j]
-                right[j - 1] = kn[r + j] - t
-            prev[0] = 1.0
-            if low == 0:
-                rows[0, 0] = 1.0
-            for j in range(1, d + 1):
-                saved = 0.0
-                for q in range(j):
-                    temp = prev[q] / (kn[r + 1 + q] - kn[r + 1 - j + q])
-                    new[q] = right[q] * temp + saved
-                    saved = left[j - 1 - q] * temp
-                new[j] = saved
-                for q in range(j + 1):
-                    prev[q] = new[q]
-                if j >= low:
-                    for q in range(j + 1):
-                        rows[j - low, q] = new[q]
+            # s^i and (1 - s)^i, as bspline._bernstein_rows forms them
+            a, b = kn[r], kn[r + 1]
+            h = b - a
+            sp[0] = 1.0
+            tp[0] = 1.0
+            if d >= 1:
+                sp[1] = (t - a) / h
+                tp[1] = (b - t) / h
+            for j in range(2, d + 1):
+                sp[j] = sp[j - 1] * sp[1]
+                tp[j] = tp[j - 1] * tp[1]
             for k in range(4):
                 for c in range(5):
                     acc[k, c] = 0.0
                 if k > top:
                     continue
+                n = d - k
                 nc = 5 if (k == 1 or k == 2) else 3
-                for q in range(d - k + 1):
-                    b = rows[top - k, q]
+                for q in range(n + 1):
+                    w = sp[q] * tp[n - q]
                     for c in range(nc):
-                        acc[k, c] += dcp[s, k, q, c] * b
+                        acc[k, c] += bez[s, k, q, c] * w
             x0, y0, z0 = acc[0, 0], acc[0, 1], acc[0, 2]
             x1, y1, z1 = acc[1, 0], acc[1, 1], acc[1, 2]
             x2, y2, z2 = acc[2, 0], acc[2, 1], acc[2, 2]
@@ -199,7 +189,7 @@ def frame_arrays(
         table.slot,
         table.ref,
         table.expo.astype(np.int64),
-        table.dcp,
+        table.bezier_padded(k),
         table.pexp,
         curvature_rtol,
         speed_rtol,

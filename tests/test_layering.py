@@ -31,6 +31,7 @@ CORE = [
     "pieces",
     "combs",
     "pointwise",
+    "bernstein",
     "compiled",
     "checks",
 ]

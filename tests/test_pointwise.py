@@ -18,8 +18,9 @@ import numpy as np
 from hypothesis import given
 
 from cadbertrand import BSplineCurve, frenet, load_curve
+from cadbertrand.bernstein import matrices
 from cadbertrand.bspline import insert_knot
-from cadbertrand.pointwise import SMALL_QUERY_RATIONAL, _bezier_matrices, small_query_limit
+from cadbertrand.pointwise import SMALL_QUERY_RATIONAL, small_query_limit
 
 from .conftest import curves, sample_parameters
 
@@ -106,7 +107,7 @@ def test_bernstein_matrices_against_knot_insertion(curve):
     and the Bezier points it gives equal those of knot insertion to rounding."""
     d, k = curve.degree, curve.knots
     spans = np.flatnonzero(k[d : -d - 1] < k[d + 1 : k.size - d]) + d
-    (m,) = _bezier_matrices(k, d, spans, d)
+    (m,) = matrices(k, d, spans, d)
     assert np.all(m >= 0)
     assert np.allclose(m.sum(axis=1), 1.0, rtol=0, atol=1e-14)
     size = np.abs(curve.control_points).max()
