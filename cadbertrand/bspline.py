@@ -406,9 +406,10 @@ def _local_homogeneous(
                 nj, nc = table.dcp_shapes[k]
                 dk = gathered[at : at + nj * nc].reshape(nj, nc, -1)  # (d - k + 1, nc, m)
                 at += nj * nc
-                basis, acc = rows[top - k], out[k, :nc, sl]
-                for j in range(nj):
-                    acc += dk[j] * basis[j]
+                # sum_j dk[j] basis[j], the terms added in order of j (the reduced
+                # axis is the outer one: einsum adds term by term, as the compiled
+                # kernel does)
+                np.einsum("jcm,jm->cm", dk, rows[top - k], out=out[k, :nc, sl])
         return out, slot, table
     perm = None
     if u.size > 1 and np.any(span[1:] < span[:-1]):
