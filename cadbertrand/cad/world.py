@@ -84,13 +84,23 @@ def world_of(obj: Any) -> World:
     )
 
 
+def _adaptor(curve: BSplineCurve) -> Any:
+    """An OCCT ``GeomAdaptor_Curve`` of ``curve`` for arc lengths, made once per curve
+    and kept private (never handed out, so nothing can change it)."""
+    cached = curve.__dict__.get("_length_adaptor")
+    if cached is None:
+        from OCP.GeomAdaptor import GeomAdaptor_Curve
+
+        from ..occ import to_occ
+
+        cached = curve.__dict__["_length_adaptor"] = GeomAdaptor_Curve(to_occ(curve))
+    return cached
+
+
 def _edge_length(curve: BSplineCurve) -> float:
     from OCP.GCPnts import GCPnts_AbscissaPoint
-    from OCP.GeomAdaptor import GeomAdaptor_Curve
 
-    from ..occ import to_occ
-
-    return float(GCPnts_AbscissaPoint.Length_s(GeomAdaptor_Curve(to_occ(curve)), 1e-12))
+    return float(GCPnts_AbscissaPoint.Length_s(_adaptor(curve), 1e-12))
 
 
 @dataclass(frozen=True, eq=False)
@@ -174,12 +184,9 @@ def _parameters_at(
     """``(m,) float``: the parameters at arc lengths ``distances`` from the curve's start
     (OCCT's ``GCPnts_AbscissaPoint``, the routine build123d and CadQuery use)."""
     from OCP.GCPnts import GCPnts_AbscissaPoint
-    from OCP.GeomAdaptor import GeomAdaptor_Curve
-
-    from ..occ import to_occ
 
     a, b = curve.domain
-    adaptor = GeomAdaptor_Curve(to_occ(curve))
+    adaptor = _adaptor(curve)
     tol = 1e-12 * max(length, 1.0)
     out = np.empty(distances.size)
     for j, d in enumerate(distances.tolist()):
