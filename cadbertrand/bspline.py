@@ -328,6 +328,7 @@ class _SpanTable:
         ]
         self.knot_rows = np.ascontiguousarray(np.concatenate(parts, axis=0))
         self._bezier: NDArray[np.float64] | None = None
+        self._bezier_t: NDArray[np.float64] | None = None
 
     def bezier_by_span(self, knots: NDArray[np.float64]) -> NDArray[np.float64]:
         """:attr:`dcp_by_span` in Bernstein form: every span's Bezier coefficients of
@@ -347,17 +348,12 @@ class _SpanTable:
             self._bezier = out
         return self._bezier
 
-    def bezier_padded(self, knots: NDArray[np.float64]) -> NDArray[np.float64]:
-        """:meth:`bezier_by_span` laid out like :attr:`dcp` ((S, order + 1, d + 1, 5),
-        zeros where a derivative has fewer coefficients or columns), for the compiled
-        kernel."""
-        rows = self.bezier_by_span(knots)
-        out = np.zeros((*self.dcp.shape[:3], 5))
-        at = 0
-        for k, (nj, nc) in enumerate(self.dcp_shapes):
-            out[:, k, :nj, :nc] = rows[at : at + nj * nc].reshape(nj, nc, -1).transpose(2, 0, 1)
-            at += nj * nc
-        return out
+    def bezier_per_span(self, knots: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:meth:`bezier_by_span` transposed, ``(S, rows)`` and C-contiguous: each span's
+        coefficients together, for the compiled kernel (kept once made)."""
+        if self._bezier_t is None:
+            self._bezier_t = np.ascontiguousarray(self.bezier_by_span(knots).T)
+        return self._bezier_t
 
 
 def _span_table(curve: BSplineCurve, order: int) -> _SpanTable:

@@ -64,6 +64,7 @@ def _build() -> Any:
         ref,
         expo,
         bez,
+        offsets,
         pexp,
         crtol,
         srtol,
@@ -115,8 +116,9 @@ def _build() -> Any:
                 nc = 5 if (k == 1 or k == 2) else 3
                 for q in range(n + 1):
                     w = sp[q] * tp[n - q]
+                    row = offsets[k] + q * nc
                     for c in range(nc):
-                        acc[k, c] += bez[s, k, q, c] * w
+                        acc[k, c] += bez[s, row + c] * w
             x0, y0, z0 = acc[0, 0], acc[0, 1], acc[0, 2]
             x1, y1, z1 = acc[1, 0], acc[1, 1], acc[1, 2]
             x2, y2, z2 = acc[2, 0], acc[2, 1], acc[2, 2]
@@ -189,7 +191,8 @@ def frame_arrays(
         table.slot,
         table.ref,
         table.expo.astype(np.int64),
-        table.bezier_padded(k),
+        table.bezier_per_span(k),
+        np.cumsum([0] + [nj * nc for nj, nc in table.dcp_shapes]).astype(np.int64),
         table.pexp,
         curvature_rtol,
         speed_rtol,
