@@ -12,8 +12,8 @@ picked: ``benchmarks/mate.py cases length scale``.
   cadbertrand's time over OCCT's in the same run. Deviations of both fits are measured
   on 2,001 points of the exact mate: for cadbertrand at the same parameter, for OCCT as
   the distance to its curve (it has its own parameter).
-* ``length``: a cubic interpolating a long helix (8 spans per turn) with 20, 200 and
-  2,000 spans, its mate at distance 0.5 within 1e-6: the time should grow linearly;
+* ``length``: a cubic interpolating a long helix (8 spans per turn) with 10, 20, 200,
+  2,000 and 5,000 spans, its mate at distance 0.5 within 1e-6: the time should grow linearly;
   the ratio to the 200-span time is printed.
 * ``scale``: a cubic interpolating a 100-turn helix with 200,000 control points, its
   mate at distance 1 within 0.1: time, and peak memory (``tracemalloc``, numpy's
@@ -130,7 +130,7 @@ def length() -> None:
     print("\n| spans | mate poles (degree) | max dev (10,001 points) | time | vs 200 spans |")
     print("|---:|---:|---:|---:|---:|")
     rows = []
-    for spans in (20, 200, 2000):
+    for spans in (10, 20, 200, 2000, 5000):
         curve = helix_cubic(spans + 3, spans / 8)
         repeats = REPEATS if spans <= 200 else 1
         best = np.inf
