@@ -1,12 +1,13 @@
 """B-spline spans in Bernstein form: the Bezier coefficients of each span.
 
-On a span ``[t_r, t_{r+1}]`` every B-spline basis function is a polynomial, and so
-Bernstein polynomials in ``s = (u - t_r) / (t_{r+1} - t_r)``: a span's derivative
-control points (proof of seed Thm 3.1) convert once to Bezier coefficients, after
-which a parameter costs ``sum_i C(n, i) b_i s^i (1 - s)^(n - i)`` per derivative
-instead of the Cox-de Boor triangle (seed eq. 2.1) of the span's degree. The small-query
-path (:mod:`cadbertrand.pointwise`) and the vectorized path's gathered branch
-(:func:`cadbertrand.bspline.local_derivatives`) evaluate integral curves this way.
+On a span ``[t_r, t_{r+1}]`` every B-spline basis function is a polynomial, so a
+combination of the Bernstein polynomials in ``s = (u - t_r) / (t_{r+1} - t_r)``: a
+span's derivative control points (proof of seed Thm 3.1) convert once to Bezier
+coefficients, after which a parameter costs ``sum_i C(n, i) b_i s^i (1 - s)^(n - i)``
+per derivative instead of the Cox-de Boor triangle (seed eq. 2.1) of the span's
+degree. The small-query path (:mod:`cadbertrand.pointwise`) and the vectorized path's
+gathered branch (:func:`cadbertrand.bspline.local_derivatives`) evaluate integral
+curves this way.
 """
 
 from __future__ import annotations

@@ -373,7 +373,10 @@ def _local_homogeneous(
     The ``k``-th derivative is the basis of degree ``d - k`` times the span's
     derivative control points (A3.2 of Piegl & Tiller). Many parameters per span:
     grouped by span, one small matrix product per derivative. Few: one vectorized
-    pass with the control points gathered per parameter.
+    pass with the coefficients gathered per parameter; for an integral curve these are
+    the span's Bezier coefficients against the Bernstein polynomials
+    (:mod:`cadbertrand.bernstein`, :func:`_bernstein_rows`), for a rational one the
+    derivative control points against the basis functions.
     """
     d = curve.degree
     top = min(order, d)

@@ -11,11 +11,13 @@ control points (proof of seed Thm 3.1) are converted, once, to the Bezier coeffi
 of the span (a block of spans at a time, :func:`_bezier_block`), and a parameter then
 costs one Horner sum per derivative, of ``sum_i C(n, i) b_i s^i (1-s)^(n-i)`` in
 ``x = s / (1 - s)`` (or ``(1 - s) / s`` past the middle of the span, so that ``x <= 1``
-and the sum is as stable as the basis-function sum of the vectorized path: its rounding
-is bounded by some ``n`` ulps of ``sum_i |b_i| B_i(s)``). The Cox-de Boor triangle of
-degree 12 alone cost more than that whole sum. The results equal the vectorized path's
-to rounding (tests/test_pointwise.py holds them to 1e4 ulps, tests/test_reference.py
-to the 60-digit reference). Rational curves keep the basis-function recursion.
+and the sum is as stable as the sum of the explicit Bernstein polynomials the
+vectorized path forms: its rounding is bounded by some ``n`` ulps of
+``sum_i |b_i| B_i(s)``). The Cox-de Boor triangle of degree 12 alone cost more than
+that whole sum. The results equal the vectorized path's to rounding
+(tests/test_pointwise.py holds them to 1e4 ulps, tests/test_reference.py both to the
+60-digit reference). Rational curves keep the basis-function recursion, in the same
+operations and order as the vectorized path (equal bit for bit).
 """
 
 from __future__ import annotations

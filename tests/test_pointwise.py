@@ -4,12 +4,13 @@ Up to ``SMALL_QUERY`` parameters ``frenet`` computes on Python floats; the same
 query padded past the threshold runs the vectorized numpy path. For rational curves
 the two perform the same operations in the same order where the vectorized path
 gathers control points per parameter, so they agree bit for bit there. Integral
-curves are evaluated in Bernstein form on the small path (each span converted once),
-and the vectorized path's per-span matrix products (many parameters per span) sum in
-another order: there the two differ by rounding as the quantity's conditioning
-amplifies it (measured up to 1e-13 relative in curvature on random curves), held to
-1e4 ulps. Both are held to the 60-digit reference in tests/test_reference.py (its
-``one-point`` and ``bulk`` methods).
+curves are evaluated in Bernstein form on both (each span converted once): by Horner
+sums on the small path, by explicit Bernstein polynomials on the vectorized path's
+gathered branch; its grouped branch (many parameters per span) multiplies basis
+functions by control points span by span. They differ by rounding as the quantity's
+conditioning amplifies it (measured up to 1e-13 relative in curvature on random
+curves), held to 1e4 ulps. All are held to the 60-digit reference in
+tests/test_reference.py (its ``one-point`` and ``bulk`` methods).
 """
 
 from __future__ import annotations
