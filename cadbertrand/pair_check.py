@@ -29,11 +29,16 @@ class PairCheck:
     max_miss : float
         Largest distance between ``a``'s normal line and ``b`` (0 where they meet).
     max_normal_angle : float
-        Largest angle (rad) between the normal lines of ``a`` and ``b`` where they meet.
+        Largest angle (rad) between the normal lines of ``a`` and ``b`` where they
+        meet and ``b`` has a principal normal (NaN if it has none at any of them).
     distance_min, distance_max : float
         Range of the signed distance ``lambda`` along ``a``'s normal to ``b``.
     angle_min, angle_max : float
         Range of the angle (rad) between the tangents at corresponding points.
+    tol : float
+    b_normal_missing : int
+        Corresponding points of ``b`` without a principal normal (straight there, or
+        at an inflection): a pair needs none.
     """
 
     is_pair: bool
@@ -45,10 +50,14 @@ class PairCheck:
     angle_min: float
     angle_max: float
     tol: float
+    b_normal_missing: int = 0
 
     def to_dict(self) -> dict[str, object]:
-        """A JSON-ready dict."""
-        return {k: (float(v) if isinstance(v, float) else v) for k, v in self.__dict__.items()}
+        """A JSON-ready dict (an undefined angle, NaN, as null)."""
+        return {
+            k: ((float(v) if np.isfinite(v) else None) if isinstance(v, float) else v)
+            for k, v in self.__dict__.items()
+        }
 
 
 def _bisect(
@@ -182,14 +191,15 @@ def check_pair(
     misses = np.abs(np.einsum("ij,ij->i", rel, fa.binormal[keep]))
     misses = np.maximum(misses, np.abs(np.einsum("ij,ij->i", rel, fa.tangent[keep])))
     lam = np.einsum("ij,ij->i", rel, fa.normal[keep])
-    normal_angles = line_angles(fa.normal[keep], fb.normal)
+    normal_angles = line_angles(fa.normal[keep][fb.valid], fb.normal[fb.valid])
     cos_t = np.clip(np.einsum("ij,ij->i", fa.tangent[keep], fb.tangent), -1.0, 1.0)
     tang = np.arccos(cos_t)
     miss = float(misses.max())
-    nang = float(normal_angles.max()) if fb.valid.all() else float("nan")
+    missing = int(np.count_nonzero(~fb.valid))
+    nang = float(normal_angles.max()) if normal_angles.size else float("nan")
     is_pair = bool(
         miss <= tol
-        and np.isfinite(nang)
+        and missing == 0
         and nang <= angle_tol
         and np.ptp(lam) <= 2.0 * tol
         and np.ptp(tang) <= 2.0 * angle_tol
@@ -204,4 +214,5 @@ def check_pair(
         angle_min=float(tang.min()),
         angle_max=float(tang.max()),
         tol=float(tol),
+        b_normal_missing=missing,
     )

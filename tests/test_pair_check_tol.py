@@ -66,3 +66,35 @@ def test_a_distance_that_varies_by_more_than_two_tol_is_no_pair():
     check = check_pair(CIRCLE, other, tol=1e-6)
     assert not check.is_pair
     assert check.distance_max - check.distance_min == pytest.approx(2e-5, rel=0.05)
+
+
+def test_a_second_curve_without_normals_is_reported_not_nan(capsys):
+    """B straight (a line beside a circle): its normal is undefined at every
+    corresponding point. check_pair counts those points, keeps the angle undefined
+    (NaN; null in JSON) and answers "not a pair"."""
+    line = BSplineCurve(1, [0, 0, 1, 1], [[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]])
+    res = check_pair(CIRCLE, line)
+    assert not res.is_pair and res.b_normal_missing == res.samples
+    assert np.isnan(res.max_normal_angle) and res.to_dict()["max_normal_angle"] is None
+    # the exact concentric circle: nothing missing, the angle measured
+    inner = BSplineCurve(2, CIRCLE.knots, CIRCLE.control_points * 0.4, CIRCLE.weights)
+    ok = check_pair(CIRCLE, inner)
+    assert ok.is_pair and ok.b_normal_missing == 0 and ok.max_normal_angle < 1e-9
+
+
+def test_check_command_words_an_undefined_angle(tmp_path, capsys):
+    """The command line says so in words, not "nan rad"; its JSON has null."""
+    import json
+
+    from cadbertrand.cli import main
+
+    b = tmp_path / "b.json"
+    line = {"degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 0, -1], [0, 0, 1]]}
+    b.write_text(json.dumps(line))
+    code = main(["check", "example:helix", str(b)])
+    out = capsys.readouterr().out
+    assert code == 1 and "nan" not in out and "max angle between the normals: undefined" in out
+    assert "B has no principal normal at" in out
+    code = main(["check", "example:helix", str(b), "--json"])
+    got = json.loads(capsys.readouterr().out)
+    assert code == 1 and got["max_normal_angle"] is None and got["b_normal_missing"] > 0

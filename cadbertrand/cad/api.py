@@ -351,12 +351,16 @@ def check_pair(
         is_pair=all(c.is_pair for c in checks),
         samples=sum(c.samples for c in checks),
         max_miss=max(c.max_miss for c in checks),
-        max_normal_angle=max(c.max_normal_angle for c in checks),
+        max_normal_angle=max(
+            (c.max_normal_angle for c in checks if np.isfinite(c.max_normal_angle)),
+            default=float("nan"),
+        ),
         distance_min=min(c.distance_min for c in checks),
         distance_max=max(c.distance_max for c in checks),
         angle_min=min(c.angle_min for c in checks),
         angle_max=max(c.angle_max for c in checks),
         tol=float(tol),
+        b_normal_missing=sum(c.b_normal_missing for c in checks),
     )
 
 

@@ -109,7 +109,15 @@ def _cmd_check(args: argparse.Namespace) -> int:
     else:
         print(f"Bertrand pair: {'yes' if res.is_pair else 'no'} ({res.samples} samples)")
         print(f"  normal line of A misses B by at most {res.max_miss:.3g} (tol {res.tol:g})")
-        print(f"  max angle between the normals: {res.max_normal_angle:.3g} rad")
+        if np.isfinite(res.max_normal_angle):
+            print(f"  max angle between the normals: {res.max_normal_angle:.3g} rad")
+        else:
+            print("  max angle between the normals: undefined")
+        if res.b_normal_missing:
+            print(
+                f"  B has no principal normal at {res.b_normal_missing} of {res.samples} "
+                "corresponding points (straight there, or an inflection)"
+            )
         print(f"  distance along the normal: {res.distance_min:.9g} .. {res.distance_max:.9g}")
         print(f"  angle between the tangents: {res.angle_min:.9g} .. {res.angle_max:.9g} rad")
     return 0 if res.is_pair else 1
