@@ -118,6 +118,13 @@ def test_table_and_the_console_script(parts):
     assert "zero curvature at t=" in lines[2] and "2 pieces" in lines[2]
     assert "planar" in lines[2].split()
     assert "whole edge" in lines[3] and "circular helix" in lines[3]
+    # each edge's parameter range, what --at takes on PART.step:INDEX
+    from cadbertrand import load_curve
+
+    assert "--at range" in lines[1]
+    for i, line in enumerate(lines[2:]):
+        a, b = load_curve(f"{parts / 'curves.step'}:{i}").domain
+        assert f"{a:.6g} .. {b:.6g}" in line
 
 
 def test_bad_input(tmp_path, capsys):

@@ -142,11 +142,18 @@ def _kinds(rec: dict[str, Any]) -> str:
     return "/".join(kinds) if kinds else "-"
 
 
+def _domain_text(rec: dict[str, Any]) -> str:
+    """The edge's parameter range, what ``--at`` takes on ``PART.step:INDEX``."""
+    dom = rec.get("domain")
+    return "-" if dom is None else f"{dom[0]:.6g} .. {dom[1]:.6g}"
+
+
 def format_table(path: str, records: list[dict[str, Any]]) -> str:
     """The records as a table, one line an edge."""
     head = (
         f"{'index':>5}  {'type':<9} {'deg':>3} {'poles':>5} {'length':>11}  {'orient.':<8} "
-        f"{'closed':<6} {'min radius':>11}  {'middle':<26} {'mate':<11} {'kind':<15} normal"
+        f"{'closed':<6} {'min radius':>11}  {'middle':<26} {'mate':<11} {'kind':<15} "
+        f"{'--at range':<21} normal"
     )
     lines = [f"{path}: {len(records)} distinct edges; select one as {path}:INDEX", head]
     for r in records:
@@ -160,7 +167,8 @@ def format_table(path: str, records: list[dict[str, Any]]) -> str:
             f"{r.get('poles', '-')!s:>5} {num('length'):>11}  {r['orientation']:<8} "
             f"{('yes' if r.get('closed') else 'no'):<6} {num('min_radius'):>11}  "
             f"{_point(r.get('middle')):<26} "
-            f"{r.get('mate', 'none'):<11} {_kinds(r):<15} {_breaks_text(r)}"
+            f"{r.get('mate', 'none'):<11} {_kinds(r):<15} {_domain_text(r):<21} "
+            f"{_breaks_text(r)}"
         )
     return "\n".join(lines)
 
