@@ -20,13 +20,13 @@ BD013_TESTS ?=
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet --upgrade pip 'setuptools>=77'
 	$(BIN)/python -m pip install --quiet -e '.[test]' 'build123d>=0.12,<0.13'
 	touch $(STAMP)
 
 $(STAMP13): pyproject.toml
 	$(PYTHON) -m venv $(VENV13)
-	$(BIN13)/python -m pip install --quiet --upgrade pip
+	$(BIN13)/python -m pip install --quiet --upgrade pip 'setuptools>=77'
 	$(BIN13)/python -m pip install --quiet -e '.[test-build123d]' 'build123d>=0.13,<0.14'
 	touch $(STAMP13)
 
