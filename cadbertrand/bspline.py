@@ -214,8 +214,14 @@ def _bernstein_rows(
     return [sp[: n + 1] * tp[n::-1] for n in range(low, degree + 1)]
 
 
-#: Spans converted to Bernstein form at once (bounds the conversion's temporaries).
-_BEZIER_SPANS = 256
+#: Spans converted to Bernstein form together, on the first query in any of them
+#: (numpy's per-call cost dominates a conversion, so a block costs little more than one
+#: span: measured, the helix's 8 spans of degree 12 0.43 ms, 32 spans of the 200-pole
+#: cubic 0.26 ms).
+BEZIER_BLOCK = 32
+#: At most this many blocks are converted in one vectorized pass (bounds the
+#: conversion's temporaries).
+_BEZIER_PASS = 8
 
 #: Below this many parameters per span on average, evaluation gathers control
 #: points per parameter instead of looping over spans (which costs Python time
@@ -328,29 +334,47 @@ class _SpanTable:
         ]
         self.knot_rows = np.ascontiguousarray(np.concatenate(parts, axis=0))
         self._bezier: NDArray[np.float64] | None = None
+        self._bezier_done: NDArray[np.bool_] | None = None
+        self._bezier_all = False
         self._bezier_t: NDArray[np.float64] | None = None
 
-    def bezier_by_span(self, knots: NDArray[np.float64]) -> NDArray[np.float64]:
+    def bezier_by_span(
+        self, knots: NDArray[np.float64], slots: NDArray[np.intp] | None = None
+    ) -> NDArray[np.float64]:
         """:attr:`dcp_by_span` in Bernstein form: every span's Bezier coefficients of
         each derivative, binomials folded in (:func:`cadbertrand.bernstein.coefficients`;
-        integral curves), in the same rows. Converted on first use, in blocks of
-        :data:`_BEZIER_SPANS` spans."""
+        integral curves), in the same rows. Blocks of :data:`BEZIER_BLOCK` spans are
+        converted on first use: those holding ``slots`` (table rows), or all; the
+        small-query and the vectorized paths share them."""
+        if self._bezier_all:
+            return self._bezier  # type: ignore[return-value]
+        count = self.dcp_by_span.shape[1]
         if self._bezier is None:
+            self._bezier = np.empty_like(self.dcp_by_span)
+            self._bezier_done = np.zeros(-(-count // BEZIER_BLOCK), dtype=bool)
+        done = self._bezier_done
+        wanted = np.arange(done.size) if slots is None else np.unique(slots // BEZIER_BLOCK)
+        todo = wanted[~done[wanted]]
+        if todo.size:
             from .bernstein import coefficients
 
-            spans = np.flatnonzero(self.slot >= 0)
-            out = np.empty_like(self.dcp_by_span)
-            for lo in range(0, spans.size, _BEZIER_SPANS):
-                part = spans[lo : lo + _BEZIER_SPANS]
-                blocks = coefficients(self, knots, self.degree, part)
-                rows = [b.transpose(1, 2, 0).reshape(-1, part.size) for b in blocks]
-                out[:, lo : lo + part.size] = np.concatenate(rows, axis=0)
-            self._bezier = out
+            spans = np.flatnonzero(self.slot >= 0)  # span of each table row
+            for lo in range(0, todo.size, _BEZIER_PASS):
+                blocks = todo[lo : lo + _BEZIER_PASS]
+                rows = (blocks[:, None] * BEZIER_BLOCK + np.arange(BEZIER_BLOCK)).ravel()
+                rows = rows[rows < count]
+                parts = coefficients(self, knots, self.degree, spans[rows])
+                self._bezier[:, rows] = np.concatenate(
+                    [b.transpose(1, 2, 0).reshape(-1, rows.size) for b in parts], axis=0
+                )
+                done[blocks] = True
+            self._bezier_all = bool(done.all())
         return self._bezier
 
     def bezier_per_span(self, knots: NDArray[np.float64]) -> NDArray[np.float64]:
-        """:meth:`bezier_by_span` transposed, ``(S, rows)`` and C-contiguous: each span's
-        coefficients together, for the compiled kernel (kept once made)."""
+        """:meth:`bezier_by_span` of every span, transposed, ``(S, rows)`` and
+        C-contiguous: each span's coefficients together, for the compiled kernel (kept
+        once made)."""
         if self._bezier_t is None:
             self._bezier_t = np.ascontiguousarray(self.bezier_by_span(knots).T)
         return self._bezier_t
@@ -390,7 +414,7 @@ def _local_homogeneous(
     runs = int(np.count_nonzero(span[1:] != span[:-1])) + 1
     if u.size < _GROUP_MIN * runs:
         integral = curve.weights is None
-        by_span = table.bezier_by_span(curve.knots) if integral else table.dcp_by_span
+        by_span = table.bezier_by_span(curve.knots, slot) if integral else table.dcp_by_span
         for c0 in range(0, u.size, _GATHER_BLOCK):
             sl = slice(c0, c0 + _GATHER_BLOCK)
             s = slot[sl]

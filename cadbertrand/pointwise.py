@@ -8,7 +8,7 @@ path by itself up to :func:`small_query_limit` parameters.
 
 Integral curves are evaluated in Bernstein form: on first use each span's derivative
 control points (proof of seed Thm 3.1) are converted, once, to the Bezier coefficients
-of the span (a block of spans at a time, :func:`_bezier_block`), and a parameter then
+of the span (a block of spans at a time, shared with the vectorized path), and a parameter then
 costs one Horner sum per derivative, of ``sum_i C(n, i) b_i s^i (1-s)^(n-i)`` in
 ``x = s / (1 - s)`` (or ``(1 - s) / s`` past the middle of the span, so that ``x <= 1``
 and the sum is as stable as the sum of the explicit Bernstein polynomials the
@@ -27,10 +27,8 @@ from bisect import bisect_right
 from collections.abc import Iterable
 
 import numpy as np
-from numpy.typing import NDArray
 
-from .bernstein import coefficients
-from .bspline import _span_table, _SpanTable
+from .bspline import _span_table
 from .curve import BSplineCurve
 from .errors import DegenerateGeometryError
 
@@ -61,22 +59,6 @@ def small_query_limit(curve: BSplineCurve) -> int:
 _U = 2.0**-53
 _NAN = float("nan")
 _NAN3 = (_NAN, _NAN, _NAN)
-
-
-#: Spans converted to Bernstein form together, on the first query in any of them.
-#: numpy's per-call cost dominates the conversion, so a block costs little more than
-#: one span (measured: the helix's 8 spans of degree 12 0.43 ms, 32 spans of the
-#: 200-pole cubic 0.26 ms).
-BEZIER_BLOCK = 32
-
-
-def _bezier_block(
-    table: _SpanTable, knots: NDArray[np.float64], degree: int, spans: NDArray[np.intp]
-) -> list[list[list[list[float]]]]:
-    """Per span of ``spans``, for each derivative: its Bezier coefficients times their
-    binomials (:func:`cadbertrand.bernstein.coefficients`) as lists of rows."""
-    per_k = [c.tolist() for c in coefficients(table, knots, degree, spans)]
-    return [list(x) for x in zip(*per_k, strict=True)]
 
 
 class _Curve:
@@ -119,20 +101,21 @@ class _Curve:
     def bezier_span(self, r: int) -> tuple:
         """Span ``r``'s Bernstein row of an integral curve: reference point, exponent,
         the knots ``t_r``, ``t_{r+1}``, and per derivative its Bezier coefficients
-        (times their binomials). The span's block of :data:`BEZIER_BLOCK` spans is
-        converted on its first query, so every query of a span takes the same path and
-        gives the same bits."""
+        (times their binomials) as lists of rows, taken from the span table's Bezier
+        table (:meth:`cadbertrand.bspline._SpanTable.bezier_by_span`, converted a block
+        of spans at a time on first use, so every query of a span gives the same bits)."""
         row = self.bezier.get(r)
-        if row is not None:
-            return row
-        t, kn = self.table, self.knots
-        at = int(t.slot[r]) // BEZIER_BLOCK * BEZIER_BLOCK
-        spans = np.flatnonzero(t.slot >= 0)[at : at + BEZIER_BLOCK]
-        coefs = _bezier_block(t, self.knot_array, self.degree, spans)
-        for q, c in zip(spans.tolist(), coefs, strict=True):
-            s = int(t.slot[q])
-            self.bezier[q] = (t.ref[s].tolist(), int(t.expo[s]), kn[q], kn[q + 1], c)
-        return self.bezier[r]
+        if row is None:
+            t, kn = self.table, self.knots
+            s = int(t.slot[r])
+            column = t.bezier_by_span(self.knot_array, np.array([s]))[:, s].tolist()
+            coefs, at = [], 0
+            for nj, nc in t.dcp_shapes:
+                coefs.append([column[at + j * nc : at + (j + 1) * nc] for j in range(nj)])
+                at += nj * nc
+            row = (t.ref[s].tolist(), int(t.expo[s]), kn[r], kn[r + 1], coefs)
+            self.bezier[r] = row
+        return row
 
 
 def _lists(curve: BSplineCurve) -> _Curve:

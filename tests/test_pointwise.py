@@ -129,3 +129,24 @@ def test_repeated_queries_give_the_same_bits():
         last = frenet(fresh, t)
     for name in FIELDS:
         assert np.array_equal(getattr(first, name), getattr(last, name)), name
+
+
+def test_spans_are_converted_a_block_at_a_time_and_alike():
+    """A one-point query on a long curve converts only its span's block; converting
+    every block first (a bulk query) gives the same coefficients, so the same bits."""
+    from cadbertrand.bspline import BEZIER_BLOCK, _span_table
+
+    rng = np.random.default_rng(5)
+    n = 10 * BEZIER_BLOCK + 3
+    knots = np.r_[np.zeros(4), np.sort(rng.uniform(0, 1, n - 4)), np.ones(4)]
+    pts = np.cumsum(rng.normal(size=(n, 3)), axis=0)
+    lazy, eager = BSplineCurve(3, knots, pts), BSplineCurve(3, knots, pts)
+    t = 0.51
+    first = frenet(lazy, t)
+    done = _span_table(lazy, 3)._bezier_done
+    assert done.sum() == 1 and done.size == -(-(n - 3) // BEZIER_BLOCK)
+    frenet(eager, np.linspace(0, 1, 5000))  # converts every block
+    assert _span_table(eager, 3)._bezier_done.all()
+    again = frenet(eager, t)
+    for name in FIELDS:
+        assert np.array_equal(getattr(first, name), getattr(again, name)), name
