@@ -234,11 +234,11 @@ def _assessed(method: str, quantity: str) -> np.ndarray:
         # in-between point of exactly planar data beside a straight run (curvature
         # 1e-6..1e-7, torsion exactly 0), one ulp of the data moves the torsion by
         # 3e-4..0.5 of kappa + |tau|, so what a float evaluator reports there is the
-        # rounding of the data's last bits (rational straight-run/d6-span9, whose
-        # weights come from np.exp and so differ by an ulp between CPUs: cadbertrand
-        # 0.11 and 82 of kappa + |tau| on one machine, within tolerance on another;
-        # OCCT 1.4e-3 and 1.3e4). The same bound as the normal's, ILL_POSED_FLOOR,
-        # relative to kappa + |tau|.
+        # rounding of the data's last bits (rational straight-run/d6-span9: cadbertrand
+        # 0.11 and 82 of kappa + |tau| on one machine, within tolerance on another,
+        # perhaps because its weights are numpy powers, 10.0 ** x, whose SIMD kernels
+        # may round differently between CPUs; OCCT 1.4e-3 and 1.3e4). The same bound
+        # as the normal's, ILL_POSED_FLOOR, relative to kappa + |tau|.
         with np.errstate(all="ignore"):
             floor = ref["floor_torsion"] / (ref["curvature"] + np.abs(ref["torsion"]))
         held &= ~((kind == "in-between") & (floor > mpref.ILL_POSED_FLOOR))
