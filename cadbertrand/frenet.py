@@ -43,8 +43,6 @@ DEFAULT_CURVATURE_RTOL = 1e-6
 DEFAULT_SPEED_RTOL = 1e-6
 #: Unit roundoff of float64.
 _U = 2.0**-53
-#: Row orders of a cross product on (3, m) rows: ``a x b = a[YZX] b[ZXY] - a[ZXY] b[YZX]``.
-_YZX, _ZXY = [1, 2, 0], [2, 0, 1]
 
 
 class FrenetMethod(enum.Enum):
